@@ -1,0 +1,139 @@
+"""The synthetic human of the kinesthetic suite: pulls the arm and clicks the buttons.
+
+It plays the paper's user: for each sub-skill it clicks Start Demo, pulls the TCP through the
+script's via points along minimum-jerk paths (with its own speed, small via-point scatter, a
+physiological tremor and pauses), clicks End Demo and Learn DMP, and opens or closes the gripper
+with the buttons. It sees the true scene (it is the person at the table); the learner later sees
+only the recording.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from lfd_bench.demo.record import Demonstration
+from lfd_bench.demo.script import DemoScript, ScriptStep, ViaPoint
+from lfd_bench.demo.teaching import TeachingSession
+from lfd_bench.evaluation.success import evaluate_success
+from lfd_bench.geometry import Pose, rotation_angle, yaw_quat
+from lfd_bench.sim.motion import minimum_jerk, slerp
+from lfd_bench.sim.placement import demo_placement
+from lfd_bench.sim.scene import Scene
+
+DEMONSTRATOR = "kinesthetic-human"
+
+
+def _euler_quat(euler_deg: tuple[float, float, float]) -> np.ndarray:
+    x, y, z, w = Rotation.from_euler("XYZ", euler_deg, degrees=True).as_quat()
+    return np.array([w, x, y, z])
+
+
+class _Tremor:
+    """Physiological tremor: a few 6-11 Hz sinusoids per axis with random phases."""
+
+    def __init__(self, amplitude: float, rng: np.random.Generator) -> None:
+        self.freq = rng.uniform(6.0, 11.0, size=(3, 3))
+        self.phase = rng.uniform(0, 2 * np.pi, size=(3, 3))
+        self.amp = amplitude / np.sqrt(3.0)
+
+    def __call__(self, t: float) -> np.ndarray:
+        return self.amp * np.sin(2 * np.pi * self.freq * t + self.phase).sum(axis=1)
+
+
+class KinestheticHuman:
+    """Drives a :class:`TeachingSession` through a :class:`DemoScript`."""
+
+    def __init__(self, scene: Scene, script: DemoScript, rng: np.random.Generator) -> None:
+        self.scene, self.script, self.rng = scene, script, rng
+        var = script.variability
+        self.speed = rng.uniform(*var.speed)
+        self.tremor = _Tremor(var.tremor_m, rng)
+
+    def frame(self, name: str, step_start: Pose) -> Pose:
+        """A via point's reference frame, as this person sees it right now."""
+        if name == "world":
+            return Pose.identity()
+        spec = self.scene.task.object(name)
+        pose = self.scene.object_pose(name)
+        if spec.yaw_symmetry == 0:
+            return Pose(pose.pos, np.array([1.0, 0, 0, 0]))
+        return Pose(pose.pos, pose.quat)
+
+    def _snap(self, frame_name: str, frame: Pose, local: Pose) -> Pose:
+        """Among an object's symmetric frames, take the one whose grasp needs the least wrist turn."""
+        spec = None if frame_name in ("world", "start") else self.scene.task.object(frame_name)
+        if spec is None or spec.yaw_symmetry <= 1:
+            return frame @ local
+        current = self.scene.tcp_pose().quat
+        turns = (Pose(np.zeros(3), yaw_quat(2 * np.pi * k / spec.yaw_symmetry))
+                 for k in range(spec.yaw_symmetry))
+        options = [frame @ turn @ local for turn in turns]
+        return min(options, key=lambda p: rotation_angle(p.quat, current))
+
+    def _target(self, via: ViaPoint, step_start: Pose) -> Pose:
+        local = Pose(np.asarray(via.pos, dtype=float), _euler_quat(via.euler_deg))
+        if via.frame == "start":
+            target = Pose(step_start.pos + local.pos, (Pose(np.zeros(3), step_start.quat) @ local).quat)
+        else:
+            target = self._snap(via.frame, self.frame(via.frame, step_start), local)
+        if not via.exact:
+            jitter = self.rng.normal(0.0, self.script.variability.via_jitter_m, size=3)
+            target = Pose(target.pos + jitter, target.quat)
+        return target
+
+    def _move(self, session: TeachingSession, goal: Pose, duration: float) -> None:
+        start = self.scene.tcp_pose()
+        dt = self.scene.model.opt.timestep
+        n = max(1, int(round(duration / self.speed / dt)))
+        for i in range(1, n + 1):
+            u = float(minimum_jerk(i / n))
+            pos = start.pos + u * (goal.pos - start.pos) + self.tremor(self.scene.data.time)
+            session.pull(Pose(pos, slerp(start.quat, goal.quat, u)))
+
+    def _hold(self, session: TeachingSession, pose: Pose, seconds: float) -> None:
+        dt = self.scene.model.opt.timestep
+        for _ in range(int(round(seconds / dt))):
+            session.pull(Pose(pose.pos + self.tremor(self.scene.data.time), pose.quat))
+
+    def _think(self, session: TeachingSession, pose: Pose) -> None:
+        """The person reaches for the mouse between pulling the arm and clicking."""
+        self._hold(session, pose, self.rng.uniform(*self.script.variability.button_delay_s))
+
+    def _motion(self, session: TeachingSession, step: ScriptStep, rest: Pose) -> Pose:
+        self._think(session, rest)
+        session.start_demo(step.subskill, step.target)
+        start = self.scene.tcp_pose()
+        for via in step.via:
+            goal = self._target(via, start)
+            self._move(session, goal, via.duration)
+            pause = via.pause * self.rng.uniform(*self.script.variability.pause_scale)
+            self._hold(session, goal, pause)
+            rest = goal
+        session.end_demo()
+        self._think(session, rest)
+        session.learn_dmp()
+        return rest
+
+    def demonstrate(self, seed: int) -> Demonstration:
+        session = TeachingSession(self.scene, self.script.rate_hz)
+        rest = self.scene.tcp_pose()
+        for step in self.script.steps:
+            if step.kind == "motion":
+                rest = self._motion(session, step, rest)
+            else:
+                self._think(session, rest)
+                getattr(session, step.kind)(step.subskill)
+        ok, failure, metrics = evaluate_success(self.scene)
+        return session.finish(
+            self.scene.task.id, DEMONSTRATOR, self.script.version, seed,
+            meta={"speed": self.speed, "task_success": ok, "task_failure": failure,
+                  "success_metrics": metrics},
+        )
+
+
+def record_demonstration(scene: Scene, script: DemoScript, seed: int) -> Demonstration:
+    """Set up the demonstration scene and let the synthetic human teach the task once."""
+    rng = np.random.default_rng(np.random.SeedSequence([seed, 0xDE40]))
+    scene.reset(demo_placement(scene.task), rng)
+    return KinestheticHuman(scene, script, rng).demonstrate(seed)

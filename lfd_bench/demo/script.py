@@ -1,0 +1,147 @@
+"""Demonstrator scripts: ``scripted_demos/<suite>/<task>.toml``, parsed and validated.
+
+A script says what the synthetic human does, step by step (which sub-skill, which button, which
+via points in which reference frame), and how much a person varies between demonstrations (speed,
+via-point placement, tremor, pauses). It holds no code.
+"""
+
+from __future__ import annotations
+
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from lfd_bench._resources import data_dir
+from lfd_bench.exceptions import InvalidTaskFileError, UnknownNameError
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
+
+STEP_KINDS = ("motion", "close_gripper", "open_gripper")
+
+
+@dataclass(frozen=True)
+class ViaPoint:
+    """A pose the human's hand pulls the TCP to, expressed in a reference frame.
+
+    ``frame`` is an object name (its frame, with yaw snapped to the object's symmetry nearest the
+    current gripper heading), ``"world"``, or ``"start"``: offsets in world axes from the TCP position
+    where the step began, with the Euler turn applied in the tool frame ("lift 15 cm", "tilt the
+    wrist").
+    """
+
+    frame: str
+    pos: tuple[float, float, float]
+    euler_deg: tuple[float, float, float]
+    """Intrinsic XYZ Euler angles of the TCP in the frame."""
+    duration: float
+    """Nominal seconds to get there (scaled by the demonstration's speed)."""
+    pause: float
+    """Nominal seconds the hand rests there."""
+    exact: bool
+    """Contact poses (grasp, put-down) are placed carefully: no via-point jitter."""
+
+
+@dataclass(frozen=True)
+class ScriptStep:
+    subskill: str
+    kind: str
+    target: str | None
+    """For motion steps, the object whose perceived pose gives the goal at run time (or None)."""
+    via: tuple[ViaPoint, ...]
+
+
+@dataclass(frozen=True)
+class Variability:
+    """How much one person's demonstrations differ from each other."""
+
+    speed: tuple[float, float] = (0.85, 1.15)
+    via_jitter_m: float = 0.008
+    tremor_m: float = 0.0005
+    pause_scale: tuple[float, float] = (0.7, 1.4)
+    button_delay_s: tuple[float, float] = (0.8, 1.6)
+
+
+@dataclass(frozen=True)
+class DemoScript:
+    task: str
+    demonstrator: str
+    version: int
+    rate_hz: float
+    variability: Variability
+    steps: tuple[ScriptStep, ...]
+    source: Path
+
+
+def _triple(value: Any, where: str) -> tuple[float, float, float]:
+    if not (isinstance(value, list) and len(value) == 3 and all(isinstance(v, int | float) for v in value)):
+        raise InvalidTaskFileError(f"{where}: expected [a, b, c] numbers, got {value!r}")
+    return float(value[0]), float(value[1]), float(value[2])
+
+
+def _via(raw: dict[str, Any], where: str) -> ViaPoint:
+    try:
+        return ViaPoint(
+            frame=str(raw["frame"]),
+            pos=_triple(raw.get("pos", [0.0, 0.0, 0.0]), where),
+            euler_deg=_triple(raw.get("euler", [0.0, 0.0, 0.0]), where),
+            duration=float(raw["duration"]),
+            pause=float(raw.get("pause", 0.0)),
+            exact=bool(raw.get("exact", False)),
+        )
+    except KeyError as exc:
+        raise InvalidTaskFileError(f"{where}: via point misses {exc}") from None
+
+
+def _step(raw: dict[str, Any], where: str) -> ScriptStep:
+    kind = raw.get("kind", "motion")
+    if kind not in STEP_KINDS:
+        raise InvalidTaskFileError(f"{where}: unknown step kind {kind!r}; valid: {', '.join(STEP_KINDS)}")
+    if "subskill" not in raw:
+        raise InvalidTaskFileError(f"{where}: step misses 'subskill'")
+    via = tuple(_via(v, where) for v in raw.get("via", []))
+    if kind == "motion" and not via:
+        raise InvalidTaskFileError(f"{where}: motion step {raw['subskill']!r} has no via points")
+    return ScriptStep(str(raw["subskill"]), kind, raw.get("target"), via)
+
+
+def load_script(path: Path) -> DemoScript:
+    where = str(path)
+    try:
+        raw = tomllib.loads(Path(path).read_text(encoding="utf-8"))
+    except OSError as exc:
+        raise InvalidTaskFileError(f"{where}: cannot read demonstrator script ({exc})") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise InvalidTaskFileError(f"{where}: malformed TOML ({exc})") from None
+    try:
+        var = raw.get("variability", {})
+        variability = Variability(**{k: tuple(v) if isinstance(v, list) else v for k, v in var.items()})
+        return DemoScript(
+            task=str(raw["task"]),
+            demonstrator=str(raw["demonstrator"]),
+            version=int(raw["version"]),
+            rate_hz=float(raw.get("rate_hz", 125.0)),
+            variability=variability,
+            steps=tuple(_step(s, f"{where} step {i}") for i, s in enumerate(raw["steps"])),
+            source=Path(path),
+        )
+    except KeyError as exc:
+        raise InvalidTaskFileError(f"{where}: missing required field {exc}") from None
+    except TypeError as exc:
+        raise InvalidTaskFileError(f"{where}: bad [variability] field ({exc})") from None
+
+
+def script_for(task_id: str) -> DemoScript:
+    """The shipped demonstrator script of a task."""
+    suite, name = task_id.split("/", 1)
+    path = data_dir("scripted_demos") / suite / f"{name}.toml"
+    if not path.is_file():
+        shipped = sorted(p.stem for p in (data_dir("scripted_demos") / suite).glob("*.toml"))
+        raise UnknownNameError("demonstrator script", task_id, [f"{suite}/{s}" for s in shipped])
+    script = load_script(path)
+    if script.task != task_id:
+        raise InvalidTaskFileError(f"{path}: script is for {script.task!r}, not {task_id!r}")
+    return script

@@ -1,0 +1,84 @@
+"""Rigid-body poses shared by every stage (scene placement, perception, planning, demonstrations).
+
+Quaternions are MuJoCo's (w, x, y, z). A :class:`Pose` maps points of its child frame into its
+parent frame: ``p_parent = pose.pos + R(pose.quat) @ p_child``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+
+def quat_to_mat(quat: np.ndarray) -> np.ndarray:
+    """3x3 rotation matrix of a (w, x, y, z) quaternion."""
+    mat = np.empty(9)
+    mujoco.mju_quat2Mat(mat, np.asarray(quat, dtype=float))
+    return mat.reshape(3, 3)
+
+
+def mat_to_quat(mat: np.ndarray) -> np.ndarray:
+    """Unit (w, x, y, z) quaternion of a rotation matrix, with w >= 0."""
+    quat = np.empty(4)
+    mujoco.mju_mat2Quat(quat, np.ascontiguousarray(mat, dtype=float).ravel())
+    return quat if quat[0] >= 0 else -quat
+
+
+def yaw_quat(yaw: float) -> np.ndarray:
+    """Quaternion of a rotation by ``yaw`` about the world z axis."""
+    return np.array([np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)])
+
+
+def quat_yaw(quat: np.ndarray) -> float:
+    """Heading of a frame: the angle of its x axis projected on the xy plane."""
+    x_axis = quat_to_mat(quat)[:, 0]
+    return float(np.arctan2(x_axis[1], x_axis[0]))
+
+
+def rotation_angle(quat_a: np.ndarray, quat_b: np.ndarray) -> float:
+    """Angle (rad) of the rotation taking frame a to frame b."""
+    dot = abs(float(np.dot(quat_a, quat_b)) / (np.linalg.norm(quat_a) * np.linalg.norm(quat_b)))
+    return 2.0 * float(np.arccos(min(1.0, dot)))
+
+
+@dataclass(frozen=True)
+class Pose:
+    """A rigid transform: position (3,) in metres and unit quaternion (w, x, y, z)."""
+
+    pos: np.ndarray
+    quat: np.ndarray
+
+    @staticmethod
+    def identity() -> Pose:
+        return Pose(np.zeros(3), np.array([1.0, 0.0, 0.0, 0.0]))
+
+    @staticmethod
+    def from_matrix(mat: np.ndarray, pos: np.ndarray) -> Pose:
+        return Pose(np.asarray(pos, dtype=float).copy(), mat_to_quat(mat))
+
+    @staticmethod
+    def from_array(values: np.ndarray) -> Pose:
+        """From a 7-vector (x, y, z, qw, qx, qy, qz), the layout of pose streams."""
+        values = np.asarray(values, dtype=float)
+        return Pose(values[:3].copy(), values[3:7] / np.linalg.norm(values[3:7]))
+
+    def to_array(self) -> np.ndarray:
+        return np.concatenate([self.pos, self.quat])
+
+    @property
+    def rotation(self) -> np.ndarray:
+        return quat_to_mat(self.quat)
+
+    def __matmul__(self, other: Pose) -> Pose:
+        quat = np.empty(4)
+        mujoco.mju_mulQuat(quat, self.quat, other.quat)
+        return Pose(self.pos + self.rotation @ other.pos, quat / np.linalg.norm(quat))
+
+    def inverse(self) -> Pose:
+        quat = np.array([self.quat[0], -self.quat[1], -self.quat[2], -self.quat[3]])
+        return Pose(-(quat_to_mat(quat) @ self.pos), quat)
+
+    def transform_point(self, point: np.ndarray) -> np.ndarray:
+        return self.pos + self.rotation @ np.asarray(point, dtype=float)

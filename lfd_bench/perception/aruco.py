@@ -1,0 +1,460 @@
+"""ArUco markers: put them on MJCF bodies, render a camera, and estimate marker poses from images.
+
+The marker modality of the benchmark observes objects the way a real lab does: a printed 4x4 ArUco
+marker on each object, a calibrated camera, and OpenCV's detector and PnP solver. Everything here
+exists so that the simulated measurement is *physically faithful*:
+
+* the printed black square on the face is exactly ``size`` metres wide (the depth of a PnP estimate
+  scales with that number, DESIGN.md §6), with a white quiet zone of one marker cell around it;
+* the camera matrix is derived from the MJCF camera the same way MuJoCo's renderer projects, so a
+  world point projects with ``K`` onto the pixel where it is drawn;
+* MuJoCo's camera frame (looking along -z, y up) is converted to OpenCV's (z forward, y down).
+
+Texture mapping (measured, and pinned by ``tests/test_aruco.py``): a 2D texture on a box geom with
+``texuniform="false"`` and ``texrepeat="1 1"`` is stretched once over each face. On the +z face,
+seen from above with the image's up along local +y, the texture appears unmirrored and upright:
+image column 0 lies at local -x, row 0 at local +y. That is exactly OpenCV's marker frame
+(x right, y up, z out of the face), so the geom frame *is* the marker frame.
+"""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass
+from typing import Any
+
+import cv2
+import mujoco
+import numpy as np
+from dm_control import mjcf
+
+DICTIONARY: int = cv2.aruco.DICT_4X4_50
+"""The one dictionary used everywhere: 4x4 bits survive the few pixels a small object gets."""
+
+MARKER_BITS = 4
+"""Data cells across a marker (the dictionary's marker size)."""
+
+BORDER_CELLS = 1
+"""Black border around the data cells, in cells (OpenCV's default ``borderBits``)."""
+
+QUIET_ZONE_CELLS = 1
+"""White margin around the black square, in cells: the detector needs contrast outside the border."""
+
+BLACK_CELLS = MARKER_BITS + 2 * BORDER_CELLS  # 6: the black square that ``size`` measures
+TOTAL_CELLS = BLACK_CELLS + 2 * QUIET_ZONE_CELLS  # 8: the whole printed label
+
+_PRINT_HALF_THICKNESS = 0.0002
+"""Half-thickness of the label geom (m). Its printed face stands 0.2 mm proud of ``pos``, enough to
+win the depth test against the face it lies on, small against the 3 mm pose tolerance."""
+
+_PROFILE_STEP_PX = 0.1
+"""Sample spacing of the intensity profiles taken across marker edges (px)."""
+
+_MIN_EDGE_CONTRAST = 30.0
+"""Grey levels a profile must span to count as an edge (a marker edge spans ~150 or more)."""
+
+_MAX_REFINE_SHIFT_PX = 2.0
+"""Edge refinement moving a corner further than this has locked onto something else."""
+
+# MuJoCo camera frame (x right, y up, looking along -z) -> OpenCV (x right, y down, z forward).
+_MJ_TO_CV = np.diag([1.0, -1.0, -1.0])
+
+
+@dataclass(frozen=True)
+class MarkerPose:
+    """A detected marker's pose in the world frame.
+
+    ``position`` is the centre of the printed black square, ``rotation`` the marker frame's axes as
+    columns (x: towards the marker image's right, y: towards its top, z: out of the face), and
+    ``reprojection_error_px`` the RMS distance between the detected and reprojected corners, a
+    cheap quality figure for callers that want to drop doubtful detections.
+    """
+
+    position: np.ndarray
+    rotation: np.ndarray
+    reprojection_error_px: float
+
+
+# --------------------------------------------------------------------------------------------
+# Marker images and MJCF labels
+# --------------------------------------------------------------------------------------------
+
+
+@functools.cache
+def _dictionary() -> cv2.aruco.Dictionary:
+    return cv2.aruco.getPredefinedDictionary(DICTIONARY)
+
+
+def marker_image(marker_id: int, pixels: int = 256) -> np.ndarray:
+    """Return the printable label of ``marker_id``: a ``pixels`` x ``pixels`` uint8 grey image.
+
+    The label is 8 cells across: the 6-cell black square (4 data cells plus a 1-cell black border)
+    and a 1-cell white quiet zone on every side. The image is built at one pixel per cell and
+    enlarged by pixel repetition, so cell edges fall exactly on pixel edges; ``pixels`` must
+    therefore be a multiple of 8.
+    """
+    if pixels <= 0 or pixels % TOTAL_CELLS:
+        raise ValueError(f"pixels must be a positive multiple of {TOTAL_CELLS}, got {pixels}")
+    if not 0 <= marker_id < _dictionary().bytesList.shape[0]:
+        raise ValueError(f"marker id {marker_id} is not in DICT_4X4_50")
+    cells = cv2.aruco.generateImageMarker(_dictionary(), marker_id, BLACK_CELLS, borderBits=1)
+    cells = np.pad(cells, QUIET_ZONE_CELLS, constant_values=255)
+    scale = pixels // TOTAL_CELLS
+    return np.kron(cells, np.ones((scale, scale), dtype=np.uint8)).astype(np.uint8)
+
+
+@functools.cache
+def _marker_png(marker_id: int, pixels: int) -> bytes:
+    ok, png = cv2.imencode(".png", marker_image(marker_id, pixels))
+    if not ok:  # pragma: no cover - encoding a small grey image does not fail in practice
+        raise RuntimeError("could not encode the marker image as PNG")
+    return png.tobytes()
+
+
+def _marker_material(root: mjcf.RootElement, marker_id: int, pixels: int) -> mjcf.Element:
+    """Return the material for ``marker_id``, adding texture and material once per model.
+
+    The texture is an in-memory ``mjcf.Asset``: nothing is written to disk, and the asset's name
+    is the hash of its bytes, so the compiled model is the same on every machine.
+    """
+    name = f"aruco_{marker_id}_{pixels}"
+    material = root.asset.find("material", name)
+    if material is not None:
+        return material
+    texture = root.asset.add(
+        "texture",
+        name=name,
+        type="2d",
+        file=mjcf.Asset(_marker_png(marker_id, pixels), ".png"),
+    )
+    # Matte and unlit-independent: no specular highlight may wash out the white cells.
+    return root.asset.add(
+        "material",
+        name=name,
+        texture=texture,
+        texuniform=False,
+        texrepeat=(1, 1),
+        specular=0.0,
+        shininess=0.0,
+        reflectance=0.0,
+        rgba=(1, 1, 1, 1),
+    )
+
+
+def label_width(size: float) -> float:
+    """Return the width of the whole printed label (quiet zone included) for a ``size`` marker."""
+    return size * TOTAL_CELLS / BLACK_CELLS
+
+
+def add_marker(
+    body: mjcf.Element,
+    marker_id: int,
+    size: float,
+    pos: Any,
+    quat: Any = (1.0, 0.0, 0.0, 0.0),
+    *,
+    name: str | None = None,
+    pixels: int = 256,
+) -> mjcf.Element:
+    """Stick marker ``marker_id`` on ``body`` and return the new label geom.
+
+    ``size`` is the edge of the printed black square in metres (what OpenCV's pose estimate needs);
+    the label, quiet zone included, is ``label_width(size)`` wide. ``pos`` is the centre of the
+    face the label lies on, in ``body``'s frame, and ``quat`` (w, x, y, z) orients the label: its
+    local +z is the face normal, local +x points to the marker image's right and +y to its top.
+    The geom is visual only (no contact, group 2, no mass), a box 0.4 mm thick centred on ``pos``,
+    so the printed face is 0.2 mm proud of the object's face.
+    """
+    if size <= 0:
+        raise ValueError(f"marker size must be positive, got {size}")
+    half = label_width(size) / 2
+    return body.add(
+        "geom",
+        name=name if name is not None else f"aruco_{marker_id}",
+        type="box",
+        size=(half, half, _PRINT_HALF_THICKNESS),
+        pos=tuple(float(v) for v in pos),
+        quat=tuple(float(v) for v in quat),
+        material=_marker_material(body.root, marker_id, pixels),
+        contype=0,
+        conaffinity=0,
+        group=2,
+        mass=0.0,
+    )
+
+
+# --------------------------------------------------------------------------------------------
+# Camera model
+# --------------------------------------------------------------------------------------------
+
+
+def _camera_id(model: mujoco.MjModel, camera: str | int) -> int:
+    if isinstance(camera, str):
+        cam_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_CAMERA, camera)
+        if cam_id < 0:
+            raise KeyError(f"no camera named {camera!r} in the model")
+        return cam_id
+    if not 0 <= camera < model.ncam:
+        raise KeyError(f"camera index {camera} out of range (model has {model.ncam})")
+    return int(camera)
+
+
+def camera_intrinsics(
+    model: mujoco.MjModel, camera: str | int, width: int, height: int
+) -> np.ndarray:
+    """Return the 3x3 pinhole matrix ``K`` of an MJCF camera rendered at ``width`` x ``height``.
+
+    MuJoCo's ``fovy`` is the *vertical* field of view in degrees and pixels are square, so
+    ``fy = fx = (height / 2) / tan(fovy / 2)``. A camera given by ``sensorsize``/``focal``/
+    ``principal`` instead uses the frustum MuJoCo's renderer builds from those (fovy is then
+    ignored). Pixel coordinates follow OpenCV: integer values are pixel centres, so the image
+    centre is ``((width - 1) / 2, (height - 1) / 2)``.
+    """
+    cam_id = _camera_id(model, camera)
+    if int(model.cam_projection[cam_id]) != int(mujoco.mjtProjection.mjPROJ_PERSPECTIVE):
+        raise ValueError("only perspective cameras have a pinhole matrix")
+    sensor_w, sensor_h = (float(v) for v in model.cam_sensorsize[cam_id])
+    if sensor_w > 0 and sensor_h > 0:
+        focal_x, focal_y, principal_x, principal_y = (float(v) for v in model.cam_intrinsic[cam_id])
+        fx = width * focal_x / sensor_w
+        fy = height * focal_y / sensor_h
+        # The renderer's frustum spans [p - s/2, p + s/2] (scaled by near/focal) horizontally and
+        # [-s/2 - p, s/2 - p] vertically, which puts the principal point here:
+        cx = width * (sensor_w / 2 - principal_x) / sensor_w - 0.5
+        cy = height * (sensor_h / 2 - principal_y) / sensor_h - 0.5
+    else:
+        fy = (height / 2) / np.tan(np.deg2rad(float(model.cam_fovy[cam_id])) / 2)
+        fx = fy
+        cx = (width - 1) / 2
+        cy = (height - 1) / 2
+    return np.array([[fx, 0.0, cx], [0.0, fy, cy], [0.0, 0.0, 1.0]])
+
+
+def camera_extrinsics(
+    model: mujoco.MjModel, data: mujoco.MjData, camera: str | int
+) -> tuple[np.ndarray, np.ndarray]:
+    """Return ``(R_world_cam, p_world_cam)`` of the camera in OpenCV's convention.
+
+    ``R_world_cam`` has the OpenCV camera axes (x right, y down, z forward) as columns, in world
+    coordinates, so a camera-frame point ``x_cam`` is at ``R_world_cam @ x_cam + p_world_cam``.
+    Reads ``data.cam_xpos``/``cam_xmat``, so kinematics must be current (``mj_forward``).
+    """
+    cam_id = _camera_id(model, camera)
+    rotation_mj = data.cam_xmat[cam_id].reshape(3, 3)
+    return rotation_mj @ _MJ_TO_CV, data.cam_xpos[cam_id].copy()
+
+
+def project_points(
+    points_world: np.ndarray, K: np.ndarray, cam_R: np.ndarray, cam_p: np.ndarray
+) -> np.ndarray:
+    """Project world points (N x 3) to pixels (N x 2) with ``K`` and OpenCV-style extrinsics."""
+    points_cam = (np.atleast_2d(points_world) - cam_p) @ cam_R
+    uvw = points_cam @ K.T
+    return uvw[:, :2] / uvw[:, 2:3]
+
+
+def render_rgb(
+    model: mujoco.MjModel,
+    data: mujoco.MjData,
+    camera: str | int,
+    width: int,
+    height: int,
+    renderer: mujoco.Renderer | None = None,
+) -> np.ndarray:
+    """Render an RGB image (height x width x 3, uint8) from ``camera``.
+
+    Pass a ``renderer`` to reuse it: creating one allocates a GL context and buffers, which costs
+    more than a frame. A passed renderer must have been made for ``width`` x ``height``.
+    """
+    if renderer is None:
+        renderer = mujoco.Renderer(model, height=height, width=width)
+        try:
+            return _render(renderer, data, camera)
+        finally:
+            renderer.close()
+    if (renderer.width, renderer.height) != (width, height):
+        raise ValueError(
+            f"renderer is {renderer.width}x{renderer.height}, asked for {width}x{height}"
+        )
+    return _render(renderer, data, camera)
+
+
+def _render(renderer: mujoco.Renderer, data: mujoco.MjData, camera: str | int) -> np.ndarray:
+    renderer.update_scene(data, camera=camera)
+    return renderer.render().copy()
+
+
+# --------------------------------------------------------------------------------------------
+# Detection and pose
+# --------------------------------------------------------------------------------------------
+
+
+@functools.cache
+def _detector() -> cv2.aruco.ArucoDetector:
+    """The detector, tuned for markers a few pixels per cell wide.
+
+    Sub-pixel corner refinement is what makes the depth right: depth scales with the marker's
+    apparent size, so a tenth of a pixel on a 30-pixel marker is millimetres at a metre. The
+    refinement window is kept small so that it does not reach across a cell of a small marker.
+    """
+    params = cv2.aruco.DetectorParameters()
+    params.cornerRefinementMethod = cv2.aruco.CORNER_REFINE_SUBPIX
+    params.cornerRefinementWinSize = 3
+    params.cornerRefinementMaxIterations = 100
+    params.cornerRefinementMinAccuracy = 0.001
+    return cv2.aruco.ArucoDetector(_dictionary(), params)
+
+
+def _marker_object_points(size: float) -> np.ndarray:
+    """Corners of the black square in the marker frame, in the order SOLVEPNP_IPPE_SQUARE wants
+    (and ArUco reports): top-left, top-right, bottom-right, bottom-left."""
+    h = size / 2
+    return np.array([[-h, h, 0.0], [h, h, 0.0], [h, -h, 0.0], [-h, -h, 0.0]])
+
+
+def _sample_bilinear(grey: np.ndarray, points: np.ndarray) -> np.ndarray:
+    """Sample ``grey`` (float32) at sub-pixel ``points`` (..., 2) by bilinear interpolation."""
+    flat = points.reshape(-1, points.shape[-2], 2).astype(np.float32)
+    values = cv2.remap(
+        grey, flat[..., 0], flat[..., 1], cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE
+    )
+    return values.reshape(points.shape[:-1])
+
+
+def _edge_crossings(profiles: np.ndarray, offsets: np.ndarray) -> np.ndarray:
+    """Return, per profile (rows, dark inside to bright outside), the offset where the intensity
+    first rises through the middle of its range; NaN where there is no clean step."""
+    low = profiles.min(axis=1, keepdims=True)
+    high = profiles.max(axis=1, keepdims=True)
+    threshold = (low + high) / 2
+    above = profiles >= threshold
+    first = np.argmax(above, axis=1)
+    rows = np.arange(len(profiles))
+    valid = (first > 0) & ((high - low).ravel() > _MIN_EDGE_CONTRAST)
+    before = profiles[rows, np.maximum(first - 1, 0)]
+    after = profiles[rows, first]
+    rise = np.where(after > before, after - before, 1.0)
+    fraction = np.clip((threshold.ravel() - before) / rise, 0.0, 1.0)
+    step = offsets[1] - offsets[0]
+    crossing = offsets[np.maximum(first - 1, 0)] + fraction * step
+    return np.where(valid, crossing, np.nan)
+
+
+def _fit_edge_line(
+    grey: np.ndarray, start: np.ndarray, end: np.ndarray, centre: np.ndarray
+) -> np.ndarray | None:
+    """Fit the outer edge of the black square between two corner estimates.
+
+    Returns the line as homogeneous ``(a, b, c)`` with ``a*u + b*v + c = 0``, or None. Profiles
+    are taken across the edge over +-0.8 cell: inside lies the 1-cell black border, outside the
+    1-cell quiet zone, so each profile holds one clean dark-to-bright step whatever the data bits.
+    """
+    side = end - start
+    length = float(np.linalg.norm(side))
+    if length < 4 * BLACK_CELLS / 3:  # under ~1.3 px per cell there is no edge to fit
+        return None
+    along = side / length
+    normal = np.array([-along[1], along[0]])
+    if normal @ ((start + end) / 2 - centre) < 0:
+        normal = -normal  # point outwards, from black border to white quiet zone
+    cell = length / BLACK_CELLS
+    fractions = np.linspace(0.15, 0.85, max(8, int(length * 0.7)))  # keep clear of the corners
+    offsets = np.arange(-0.8 * cell, 0.8 * cell + 1e-9, _PROFILE_STEP_PX)
+    bases = start + np.outer(fractions, side)
+    samples = bases[:, None, :] + offsets[None, :, None] * normal
+    crossing = _edge_crossings(_sample_bilinear(grey, samples), offsets)
+    keep = np.isfinite(crossing)
+    if keep.sum() < 4:
+        return None
+    edge_points = bases[keep] + crossing[keep, None] * normal
+    mean = edge_points.mean(axis=0)
+    direction = np.linalg.svd(edge_points - mean)[2][0]
+    line_normal = np.array([-direction[1], direction[0]])
+    return np.array([line_normal[0], line_normal[1], -line_normal @ mean])
+
+
+def refine_corners(grey: np.ndarray, corners: np.ndarray, iterations: int = 2) -> np.ndarray:
+    """Move the four corners (4 x 2, ArUco order) to the intersections of fitted edge lines.
+
+    Why: OpenCV's sub-pixel refinement is meant for chessboard saddles; on the L-shaped outer
+    corner of a marker it settles about 0.2 px inside the square, which shrinks the marker and
+    (depth being focal length x size / apparent size) puts a 50-pixel marker ~4 mm too far away.
+    Edges of a blurred step cross mid-level at the true edge, so lines fitted to those crossings
+    meet at unbiased corners (measured: the 4 mm error falls to ~0.4 mm). If a fit fails, or
+    moves a corner by more than 2 px, the input corners are returned unchanged.
+    """
+    grey = np.asarray(grey, dtype=np.float32)
+    current = np.asarray(corners, dtype=np.float64)
+    for _ in range(iterations):
+        centre = current.mean(axis=0)
+        lines = [_fit_edge_line(grey, current[i], current[(i + 1) % 4], centre) for i in range(4)]
+        if any(line is None for line in lines):
+            return np.asarray(corners, dtype=np.float64)
+        meet = [np.cross(lines[i - 1], lines[i]) for i in range(4)]
+        if any(abs(m[2]) < 1e-12 for m in meet):
+            return np.asarray(corners, dtype=np.float64)
+        current = np.array([m[:2] / m[2] for m in meet])
+    if np.abs(current - corners).max() > _MAX_REFINE_SHIFT_PX:
+        return np.asarray(corners, dtype=np.float64)
+    return current
+
+
+def _solve_marker(
+    corners_px: np.ndarray, size: float, K: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, float] | None:
+    """Return (R_cam_marker, t_cam_marker, rms_px) for one marker, or None if PnP fails."""
+    obj = _marker_object_points(size)
+    ok, rvec, tvec = cv2.solvePnP(obj, corners_px, K, None, flags=cv2.SOLVEPNP_IPPE_SQUARE)
+    if not ok:
+        return None
+    rvec, tvec = cv2.solvePnPRefineLM(obj, corners_px, K, None, rvec, tvec)
+    projected, _ = cv2.projectPoints(obj, rvec, tvec, K, None)
+    rms = float(np.sqrt(np.mean(np.sum((projected.reshape(4, 2) - corners_px) ** 2, axis=1))))
+    rotation, _ = cv2.Rodrigues(rvec)
+    return rotation, tvec.reshape(3), rms
+
+
+def _to_grey(image: np.ndarray) -> np.ndarray:
+    if image.ndim == 2:
+        return image
+    return cv2.cvtColor(np.ascontiguousarray(image[..., :3]), cv2.COLOR_RGB2GRAY)
+
+
+def detect_markers(
+    rgb: np.ndarray,
+    K: np.ndarray,
+    marker_sizes: dict[int, float],
+    cam_R: np.ndarray,
+    cam_p: np.ndarray,
+) -> dict[int, MarkerPose]:
+    """Detect the markers of ``marker_sizes`` (id -> black-square edge, m) in an RGB image.
+
+    Returns world-frame poses for the ids that were found; ids not seen (or seen but with a failed
+    PnP solve) are simply absent, because losing sight of a marker is a normal event for a
+    tracker, not an error. ``cam_R``/``cam_p`` are OpenCV-style extrinsics (``camera_extrinsics``).
+    If an id appears more than once, the largest appearance (the most precise) wins. The image is
+    assumed undistorted, which rendered images are.
+    """
+    grey = _to_grey(rgb)
+    corners_list, ids, _rejected = _detector().detectMarkers(grey)
+    if ids is None:
+        return {}
+    best: dict[int, tuple[float, MarkerPose]] = {}
+    for corners, marker_id in zip(corners_list, ids.ravel().tolist(), strict=True):
+        if marker_id not in marker_sizes:
+            continue
+        corners_px = refine_corners(grey, corners.reshape(4, 2).astype(np.float64))
+        solved = _solve_marker(corners_px, marker_sizes[marker_id], K)
+        if solved is None:
+            continue
+        area = float(cv2.contourArea(corners_px.astype(np.float32)))
+        if marker_id in best and best[marker_id][0] >= area:
+            continue
+        rotation_cm, t_cm, rms = solved
+        pose = MarkerPose(
+            position=cam_R @ t_cm + cam_p,
+            rotation=cam_R @ rotation_cm,
+            reprojection_error_px=rms,
+        )
+        best[marker_id] = (area, pose)
+    return {marker_id: pose for marker_id, (_, pose) in best.items()}

@@ -1,0 +1,79 @@
+"""Seeded object placement: where each object starts in a trial or demonstration.
+
+Placement draws only from the ``numpy.random.Generator`` it is given, so trial *i* gets the same
+placement for every learner and any worker count (DESIGN.md §4). Particles are laid out on a
+lattice inside the container they fill, with a sub-millimetre jitter from the same generator.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from lfd_bench.geometry import Pose, yaw_quat
+from lfd_bench.tasks import ObjectSpec, TaskSpec
+
+Placement = dict[str, Pose]
+_MAX_DRAWS = 1000
+
+
+def _draw(obj: ObjectSpec, rng: np.random.Generator) -> Pose:
+    x = obj.pos[0] + rng.uniform(*obj.range_x)
+    y = obj.pos[1] + rng.uniform(*obj.range_y)
+    yaw = rng.uniform(*obj.yaw)
+    return Pose(np.array([x, y, obj.pos[2]]), yaw_quat(yaw))
+
+
+def _overlaps(pose: Pose, obj: ObjectSpec, placed: list[tuple[Pose, ObjectSpec]]) -> bool:
+    return any(
+        np.linalg.norm(pose.pos[:2] - other.pos[:2]) < obj.radius + spec.radius for other, spec in placed
+    )
+
+
+def sample_placement(task: TaskSpec, rng: np.random.Generator) -> Placement:
+    """Draw every rigid object's start pose, rejecting overlapping footprints."""
+    placed: list[tuple[Pose, ObjectSpec]] = []
+    out: Placement = {}
+    for obj in task.rigid_objects:
+        for _ in range(_MAX_DRAWS):
+            pose = _draw(obj, rng)
+            if not _overlaps(pose, obj, placed):
+                break
+        else:  # pragma: no cover - a task file whose ranges cannot be satisfied
+            raise RuntimeError(f"{task.id}: cannot place {obj.name!r} without overlap")
+        placed.append((pose, obj))
+        out[obj.name] = pose
+    return out
+
+
+def demo_placement(task: TaskSpec) -> Placement:
+    """The scene the demonstrator teaches in: nominal poses shifted by each ``demo_offset``."""
+    return {
+        o.name: Pose(np.array([o.pos[0] + o.demo_offset[0], o.pos[1] + o.demo_offset[1], o.pos[2]]),
+                     yaw_quat(o.demo_offset[2]))
+        for o in task.rigid_objects
+    }
+
+
+def particle_lattice(count: int, radius: float, inner_radius: float, floor: float,
+                     rng: np.random.Generator) -> np.ndarray:
+    """Positions (count, 3) of particles stacked in layers inside a cylinder, container frame."""
+    pitch = 2.05 * radius
+    ring = []
+    for ix in np.arange(-inner_radius, inner_radius + 1e-9, pitch):
+        for iy in np.arange(-inner_radius, inner_radius + 1e-9, pitch):
+            if np.hypot(ix, iy) <= inner_radius - radius:
+                ring.append((ix, iy))
+    if not ring:
+        raise ValueError("particles do not fit in the container")
+    points = []
+    layer = 0
+    while len(points) < count:
+        z = floor + radius + layer * pitch
+        for ix, iy in ring:
+            if len(points) == count:
+                break
+            points.append((ix, iy, z))
+        layer += 1
+    pts = np.asarray(points)
+    pts[:, :2] += rng.uniform(-0.2e-3, 0.2e-3, size=(count, 2))
+    return pts

@@ -1,0 +1,227 @@
+"""Task specifications: ``tasks/<suite>/<task>.toml`` files, parsed and validated, in one registry.
+
+A task file is data only (DESIGN.md §3): the robot, the objects with their placement distributions,
+the success predicate by name with its parameters, the time limit, the camera, and the paper's
+numbers for the side-by-side table. Predicates are Python functions looked up by name in
+:mod:`lfd_bench.evaluation.success`.
+"""
+
+from __future__ import annotations
+
+import sys
+from dataclasses import dataclass, field
+from functools import cache
+from pathlib import Path
+from typing import Any
+
+from lfd_bench._resources import data_dir
+from lfd_bench.exceptions import InvalidTaskFileError, UnknownNameError
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
+
+
+@dataclass(frozen=True)
+class MarkerSpec:
+    """A printed ArUco marker on an object (id in DICT_4X4_50, black-square edge in metres)."""
+
+    id: int
+    size: float
+
+
+@dataclass(frozen=True)
+class ObjectSpec:
+    """One object in the scene and where it is placed at the start of a trial or demonstration."""
+
+    name: str
+    """Instance name; bodies are named ``<name>/body`` in the compiled model."""
+    asset: str
+    """File stem in ``assets/objects/``."""
+    pos: tuple[float, float, float]
+    """Nominal position of the object's origin in the world (table top is z = 0)."""
+    range_x: tuple[float, float] = (0.0, 0.0)
+    """Uniform offset range added to ``pos[0]`` per trial."""
+    range_y: tuple[float, float] = (0.0, 0.0)
+    """Uniform offset range added to ``pos[1]`` per trial."""
+    yaw: tuple[float, float] = (0.0, 0.0)
+    """Uniform yaw range (rad) per trial."""
+    radius: float = 0.05
+    """Footprint radius used for the non-overlap test between placed objects."""
+    yaw_symmetry: int = 1
+    """Order of the object's rotational symmetry about z (4 for a cube, 0 for a cylinder)."""
+    marker: MarkerSpec | None = None
+    """ArUco marker printed on the object, if vision perception is to find it."""
+    fill: str | None = None
+    """For particle objects: the container they start inside."""
+    count: int = 1
+    """For particle objects: how many particles."""
+    demo_offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    """Offset from ``pos`` (x, y, yaw) used when the demonstrator sets the scene up."""
+
+    @property
+    def is_particles(self) -> bool:
+        return self.fill is not None
+
+
+@dataclass(frozen=True)
+class TaskSpec:
+    """A task, as loaded from its TOML file."""
+
+    id: str
+    suite: str
+    title: str
+    robot: str
+    scene: str
+    objects: tuple[ObjectSpec, ...]
+    subskills: tuple[str, ...]
+    success: str
+    success_params: dict[str, Any]
+    time_limit_s: float
+    camera: str
+    perception: str
+    paper: dict[str, Any]
+    trials_paper: int
+    source: Path
+    changelog: tuple[str, ...] = field(default=())
+
+    def object(self, name: str) -> ObjectSpec:
+        for obj in self.objects:
+            if obj.name == name:
+                return obj
+        raise UnknownNameError("object", name, [o.name for o in self.objects])
+
+    @property
+    def rigid_objects(self) -> tuple[ObjectSpec, ...]:
+        return tuple(o for o in self.objects if not o.is_particles)
+
+
+def _require(table: dict[str, Any], key: str, kind: type | tuple[type, ...], where: str) -> Any:
+    if key not in table:
+        raise InvalidTaskFileError(f"{where}: missing required field {key!r}")
+    value = table[key]
+    if not isinstance(value, kind):
+        names = kind.__name__ if isinstance(kind, type) else "/".join(k.__name__ for k in kind)
+        raise InvalidTaskFileError(f"{where}: field {key!r} must be {names}, got {value!r}")
+    return value
+
+
+def _pair(value: Any, where: str, key: str) -> tuple[float, float]:
+    if not (isinstance(value, list) and len(value) == 2 and all(isinstance(v, int | float) for v in value)):
+        raise InvalidTaskFileError(f"{where}: {key!r} must be a [low, high] pair of numbers")
+    low, high = float(value[0]), float(value[1])
+    if low > high:
+        raise InvalidTaskFileError(f"{where}: {key!r} has low > high ({low} > {high})")
+    return low, high
+
+
+def _parse_object(table: dict[str, Any], where: str) -> ObjectSpec:
+    name = _require(table, "name", str, where)
+    where = f"{where} object {name!r}"
+    pos = _require(table, "pos", list, where)
+    if len(pos) != 3 or not all(isinstance(v, int | float) for v in pos):
+        raise InvalidTaskFileError(f"{where}: 'pos' must be [x, y, z]")
+    marker = None
+    if "marker" in table:
+        m = table["marker"]
+        marker = MarkerSpec(int(_require(m, "id", int, where)), float(_require(m, "size", float, where)))
+    known = {
+        "name", "asset", "pos", "range_x", "range_y", "yaw", "radius", "yaw_symmetry", "marker",
+        "fill", "count", "demo_offset",
+    }
+    unknown = set(table) - known
+    if unknown:
+        raise InvalidTaskFileError(f"{where}: unknown fields {sorted(unknown)}; valid: {sorted(known)}")
+    demo_offset = table.get("demo_offset", [0.0, 0.0, 0.0])
+    return ObjectSpec(
+        name=name,
+        asset=_require(table, "asset", str, where),
+        pos=(float(pos[0]), float(pos[1]), float(pos[2])),
+        range_x=_pair(table.get("range_x", [0.0, 0.0]), where, "range_x"),
+        range_y=_pair(table.get("range_y", [0.0, 0.0]), where, "range_y"),
+        yaw=_pair(table.get("yaw", [0.0, 0.0]), where, "yaw"),
+        radius=float(table.get("radius", 0.05)),
+        yaw_symmetry=int(table.get("yaw_symmetry", 1)),
+        marker=marker,
+        fill=table.get("fill"),
+        count=int(table.get("count", 1)),
+        demo_offset=(float(demo_offset[0]), float(demo_offset[1]), float(demo_offset[2])),
+    )
+
+
+def load_task_file(path: Path) -> TaskSpec:
+    """Parse and validate one task file; raises :class:`InvalidTaskFileError` with the file name."""
+    where = str(path)
+    try:
+        raw = tomllib.loads(Path(path).read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError) as exc:
+        raise InvalidTaskFileError(f"{where}: cannot read task file ({exc})") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise InvalidTaskFileError(f"{where}: malformed TOML ({exc})") from None
+    success = _require(raw, "success", dict, where)
+    perception = raw.get("perception", {})
+    objects = tuple(_parse_object(o, where) for o in _require(raw, "objects", list, where))
+    names = [o.name for o in objects]
+    if len(set(names)) != len(names):
+        raise InvalidTaskFileError(f"{where}: duplicate object names in {names}")
+    for obj in objects:
+        if obj.fill is not None and obj.fill not in names:
+            raise InvalidTaskFileError(f"{where}: object {obj.name!r} fills unknown {obj.fill!r}")
+    task_id = _require(raw, "id", str, where)
+    if task_id.count("/") != 1 or not task_id.rsplit("-v", 1)[-1].isdigit():
+        raise InvalidTaskFileError(f"{where}: id {task_id!r} must look like 'suite/name-v1'")
+    return TaskSpec(
+        id=task_id,
+        suite=task_id.split("/")[0],
+        title=_require(raw, "title", str, where),
+        robot=_require(raw, "robot", str, where),
+        scene=_require(raw, "scene", str, where),
+        objects=objects,
+        subskills=tuple(_require(raw, "subskills", list, where)),
+        success=_require(success, "predicate", str, where + " [success]"),
+        success_params=dict(success.get("params", {})),
+        time_limit_s=float(_require(raw, "time_limit_s", (int, float), where)),
+        camera=str(perception.get("camera", "overhead")),
+        perception=str(perception.get("default", "oracle")),
+        paper=dict(raw.get("paper", {})),
+        trials_paper=int(raw.get("paper", {}).get("trials", 10)),
+        source=Path(path),
+        changelog=tuple(raw.get("changelog", ())),
+    )
+
+
+class TaskRegistry:
+    """All tasks under a directory, keyed by versioned id; refuses duplicate ids."""
+
+    def __init__(self, root: Path) -> None:
+        self._tasks: dict[str, TaskSpec] = {}
+        for path in sorted(Path(root).glob("*/*.toml")):
+            spec = load_task_file(path)
+            if spec.id in self._tasks:
+                raise InvalidTaskFileError(
+                    f"{path}: duplicate task id {spec.id!r} (also in {self._tasks[spec.id].source})"
+                )
+            self._tasks[spec.id] = spec
+
+    def get(self, task_id: str) -> TaskSpec:
+        try:
+            return self._tasks[task_id]
+        except KeyError:
+            raise UnknownNameError("task", task_id, self._tasks) from None
+
+    def ids(self, suite: str | None = None) -> list[str]:
+        return [t for t, s in self._tasks.items() if suite is None or s.suite == suite]
+
+    def suites(self) -> list[str]:
+        return sorted({s.suite for s in self._tasks.values()})
+
+
+@cache
+def registry() -> TaskRegistry:
+    """The registry of the shipped task files."""
+    return TaskRegistry(data_dir("tasks"))
+
+
+def get_task(task_id: str) -> TaskSpec:
+    return registry().get(task_id)

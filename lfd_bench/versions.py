@@ -1,0 +1,21 @@
+"""Version stamps written into every demonstration, skill and result file."""
+
+from __future__ import annotations
+
+from functools import cache
+from importlib import metadata
+
+FORMAT_VERSION = 1
+"""Version of the demonstration/skill file formats; bump when their layout changes."""
+
+
+@cache
+def versions() -> dict[str, str]:
+    """Versions of lfd-bench and of the simulator stack that produced a file."""
+    out = {}
+    for dist in ("lfd-bench", "mujoco", "dm-control", "mink", "numpy"):
+        try:
+            out[dist] = metadata.version(dist)
+        except metadata.PackageNotFoundError:
+            out[dist] = "unknown"
+    return out
