@@ -82,3 +82,14 @@ class Pose:
 
     def transform_point(self, point: np.ndarray) -> np.ndarray:
         return self.pos + self.rotation @ np.asarray(point, dtype=float)
+
+
+def object_frames(pose: Pose, yaw_symmetry: int) -> list[Pose]:
+    """The frames an object with this symmetry about z could equally be said to have.
+
+    A cube (order 4) looks the same after quarter turns; a cylinder (order 0) has no heading at
+    all, so its frame is taken world-aligned at its position. Order 1 is the object's own frame.
+    """
+    if yaw_symmetry == 0:
+        return [Pose(pose.pos, np.array([1.0, 0.0, 0.0, 0.0]))]
+    return [pose @ Pose(np.zeros(3), yaw_quat(2 * np.pi * k / yaw_symmetry)) for k in range(yaw_symmetry)]

@@ -14,9 +14,9 @@
       <geom class="wall" name="wall_nx" size="0.004 0.098 0.03" pos="-0.094 0 0.038" mass="0.125"/>
       <geom class="wall" name="wall_py" size="0.09 0.004 0.03" pos="0 0.094 0.038" mass="0.125"/>
       <geom class="wall" name="wall_ny" size="0.09 0.004 0.03" pos="0 -0.094 0.038" mass="0.125"/>
-      <!-- Marker on the top of the near wall's outer lip (a printed label on a flap). -->
-      <site name="marker" pos="0 -0.125 0.005" size="0.002" group="4"/>
-      <geom name="flap" type="box" size="0.025 0.025 0.002" pos="0 -0.125 0.002" mass="0.01"
+      <!-- Marker on a flap outside the +x wall (a printed label), in the camera's view. -->
+      <site name="marker" pos="0.125 0 0.005" size="0.002" group="4"/>
+      <geom name="flap" type="box" size="0.025 0.025 0.002" pos="0.125 0 0.002" mass="0.01"
             rgba="0.9 0.9 0.9 1" contype="2" conaffinity="2"/>
       <!-- Inside volume: the success predicate checks containment against this site box. -->
       <site name="inside" type="box" size="0.09 0.09 0.03" pos="0 0 0.038" group="4" rgba="0 1 0 0.2"/>

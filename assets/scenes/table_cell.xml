@@ -35,7 +35,7 @@
             contype="0" conaffinity="0"/>
     </body>
     <!-- Calibrated camera, to the robot's side so the arm at home does not hide the workspace. -->
-    <camera name="overhead" pos="0.45 -0.75 0.95" xyaxes="1 0 0 0 0.78 0.625" fovy="55"/>
+    <camera name="overhead" pos="0.5 -0.45 0.95" xyaxes="1 0 0 0 0.904 0.428" fovy="50"/>
     <camera name="front" pos="1.6 0 0.9" xyaxes="0 1 0 -0.5 0 0.866" fovy="50"/>
   </worldbody>
 </mujoco>

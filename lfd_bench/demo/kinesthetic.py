@@ -16,7 +16,7 @@ from lfd_bench.demo.record import Demonstration
 from lfd_bench.demo.script import DemoScript, ScriptStep, ViaPoint
 from lfd_bench.demo.teaching import TeachingSession
 from lfd_bench.evaluation.success import evaluate_success
-from lfd_bench.geometry import Pose, rotation_angle, yaw_quat
+from lfd_bench.geometry import Pose, object_frames, rotation_angle
 from lfd_bench.sim.motion import minimum_jerk, slerp
 from lfd_bench.sim.placement import demo_placement
 from lfd_bench.sim.scene import Scene
@@ -50,25 +50,15 @@ class KinestheticHuman:
         self.speed = rng.uniform(*var.speed)
         self.tremor = _Tremor(var.tremor_m, rng)
 
-    def frame(self, name: str, step_start: Pose) -> Pose:
-        """A via point's reference frame, as this person sees it right now."""
+    def _in_object_frame(self, name: str, local: Pose) -> Pose:
+        """A pose given in an object's frame, where the person saw the object before teaching
+        ("put the bottle back" means where it stood). For symmetric objects the person picks the
+        frame that needs the least wrist turn from where the gripper is now."""
         if name == "world":
-            return Pose.identity()
+            return local
         spec = self.scene.task.object(name)
-        pose = self.scene.object_pose(name)
-        if spec.yaw_symmetry == 0:
-            return Pose(pose.pos, np.array([1.0, 0, 0, 0]))
-        return Pose(pose.pos, pose.quat)
-
-    def _snap(self, frame_name: str, frame: Pose, local: Pose) -> Pose:
-        """Among an object's symmetric frames, take the one whose grasp needs the least wrist turn."""
-        spec = None if frame_name in ("world", "start") else self.scene.task.object(frame_name)
-        if spec is None or spec.yaw_symmetry <= 1:
-            return frame @ local
         current = self.scene.tcp_pose().quat
-        turns = (Pose(np.zeros(3), yaw_quat(2 * np.pi * k / spec.yaw_symmetry))
-                 for k in range(spec.yaw_symmetry))
-        options = [frame @ turn @ local for turn in turns]
+        options = [f @ local for f in object_frames(self.seen[name], spec.yaw_symmetry)]
         return min(options, key=lambda p: rotation_angle(p.quat, current))
 
     def _target(self, via: ViaPoint, step_start: Pose) -> Pose:
@@ -76,7 +66,7 @@ class KinestheticHuman:
         if via.frame == "start":
             target = Pose(step_start.pos + local.pos, (Pose(np.zeros(3), step_start.quat) @ local).quat)
         else:
-            target = self._snap(via.frame, self.frame(via.frame, step_start), local)
+            target = self._in_object_frame(via.frame, local)
         if not via.exact:
             jitter = self.rng.normal(0.0, self.script.variability.via_jitter_m, size=3)
             target = Pose(target.pos + jitter, target.quat)
@@ -116,6 +106,7 @@ class KinestheticHuman:
         return rest
 
     def demonstrate(self, seed: int) -> Demonstration:
+        self.seen = {o.name: self.scene.object_pose(o.name) for o in self.scene.task.rigid_objects}
         session = TeachingSession(self.scene, self.script.rate_hz)
         rest = self.scene.tcp_pose()
         for step in self.script.steps:

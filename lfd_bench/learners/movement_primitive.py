@@ -35,8 +35,8 @@ shifts the movement to the new start and goal. Which rule applies is stored per 
 Rollout is exact for the linear part: the phase has a closed form, the forcing term is evaluated at
 the middle of every step, and the spring-damper is advanced with its matrix exponential as a
 constant-coefficient recursion (``scipy.signal.lfilter``), vectorised over dimensions. Its error is
-the midpoint rule's O(dt^2) on the forcing term only, and a 6-DoF, 4 s rollout takes well under a
-millisecond.
+the midpoint rule's O(dt^2) on the forcing term only, and a 6-DoF, 4 s rollout at dt = 2 ms takes
+about a millisecond, most of it evaluating the kernels.
 """
 
 from __future__ import annotations
@@ -67,8 +67,9 @@ _STATIONARY_TOL = 1e-9
 def _gaussians(s: np.ndarray, centres: np.ndarray, widths: np.ndarray) -> np.ndarray:
     """Kernel activations ``psi_i(s) = exp(-h_i (s - c_i)^2)``, shape ``(len(s), N)``.
 
-    Exponents are clipped at -50 (psi ≈ 2e-22, far below the >= 0.6 of the nearest kernel): values
-    that would underflow take numpy's slow denormal path and cost most of the rollout time.
+    Exponents are clipped at -50 (psi ≈ 2e-22; inside the phase range some kernel is always above
+    0.19): exponents that would underflow take a slow path in ``np.exp`` and otherwise cost more
+    than the rest of the rollout together. The clip also keeps ``sum psi`` from reaching 0.
     """
     arg = s[:, None] - centres
     arg *= arg
@@ -107,17 +108,18 @@ class DMPConfig:
     reproduction of a few-second joint demonstration (global least squares would need fewer)."""
 
     alpha: float = 25.0
-    """Damping ``D = alpha``; stiffness ``K = alpha * alpha / 4`` keeps the spring critically damped,
-    so the state settles on the goal without overshoot once the forcing term has faded."""
+    """Damping ``D = alpha``; stiffness ``K = alpha * alpha / 4`` makes the spring critically
+    damped, so the state settles on the goal without overshoot once the forcing term has faded."""
 
     alpha_s: float = 4.0
     """Decay of the canonical system; the phase ends at ``s(duration) = exp(-alpha_s)`` (≈ 0.018
     for 4), low enough that the forcing term has faded and the spring holds the goal."""
 
     amplitude_ratio_limit: float = 2.0
-    """Schaal's rule: a dimension scales its shape with ``(g - x0) / (g_demo - x0_demo)`` only if the
-    demonstration's range / ``|g_demo - x0_demo|`` is at most this; otherwise its forcing amplitude
-    stays as demonstrated. ``math.inf`` gives the paper's pure form wherever ``g != x0``."""
+    """Schaal's rule: a dimension scales its shape with ``(g - x0) / (g_demo - x0_demo)`` only if
+    the demonstration's range / ``|g_demo - x0_demo|`` is at most this; otherwise its forcing
+    amplitude stays as demonstrated. ``math.inf`` gives the paper's pure form wherever
+    ``g_demo != x0_demo``."""
 
     def __post_init__(self) -> None:
         self.validate()
@@ -229,8 +231,8 @@ class DiscreteDMP:
         psi = _gaussians(s, centres, widths)  # (T, N)
         numerator = psi.T @ (s[:, None] * f_target)  # (N, D)
         denominator = psi.T @ (s * s)  # (N,)
-        # A kernel with (almost) no samples under it would divide 0 by 0; the tiny ridge sends its
-        # weight to 0 instead, which is what the neighbouring kernels' normalisation expects.
+        # A kernel with (almost) no samples under it would divide ~0 by ~0 and pick up noise; the
+        # tiny ridge sends its weight to 0 instead and leaves well-covered kernels unchanged.
         denominator = denominator + 1e-12 * denominator.max()
         weights = numerator / denominator[:, None]
         return cls(config, x0, goal, duration, weights, scales)
@@ -269,8 +271,8 @@ class DiscreteDMP:
 
     @property
     def scales_with_goal(self) -> np.ndarray:
-        """Per dimension, ``True`` where the forcing term is scaled by ``g - x0`` (the paper's form)
-        and ``False`` where Schaal's rule keeps the demonstrated amplitude (``g ≈ x0`` dimensions)."""
+        """Per dimension, ``True`` where the forcing term is scaled by ``g - x0`` (the paper's
+        form), ``False`` where Schaal's rule keeps the demonstrated amplitude (``g ≈ x0``)."""
         return self._scales
 
     # ------------------------------------------------------------------------------------- rollout
@@ -345,8 +347,9 @@ class DiscreteDMP:
     def _transition(self, tau: float, h: float) -> tuple[np.ndarray, np.ndarray]:
         """Exact one-step map of ``tau y' = v, tau v' = -K y - D v + u`` for u constant over h.
 
-        With ``K = alpha^2 / 4`` and ``D = alpha`` the system is ``y'' + 2 w y' + w^2 y = u / tau^2``
-        with ``w = alpha / (2 tau)``, whose matrix exponential has the closed form used here.
+        With ``K = alpha^2 / 4`` and ``D = alpha`` the system is critically damped,
+        ``y'' + 2 w y' + w^2 y = u / tau^2`` with ``w = alpha / (2 tau)``, and its matrix
+        exponential has the closed form used here.
         Returns ``phi`` (2x2, acting on ``(y, v)``) and ``gamma`` (the response to ``u = 1``).
         """
         k = self._config.stiffness
@@ -382,7 +385,16 @@ class DiscreteDMP:
         """Rebuild a primitive from :meth:`to_dict` output; ``ValueError`` says what is wrong."""
         if not isinstance(d, Mapping):
             raise ValueError(f"DMP data must be a mapping, got {type(d).__name__}")
-        required = ("format", "version", "config", "x0", "goal", "duration", "weights", "scales_with_goal")
+        required = (
+            "format",
+            "version",
+            "config",
+            "x0",
+            "goal",
+            "duration",
+            "weights",
+            "scales_with_goal",
+        )
         missing = [key for key in required if key not in d]
         if missing:
             raise ValueError(f"DMP data misses key(s): {', '.join(missing)}")

@@ -38,12 +38,12 @@ BORDER_CELLS = 1
 """Black border around the data cells, in cells (OpenCV's default ``borderBits``)."""
 
 QUIET_ZONE_CELLS = 1
-"""White margin around the black square, in cells: the detector needs contrast outside the border."""
+"""White margin around the black square, in cells: the detector needs contrast outside it."""
 
 BLACK_CELLS = MARKER_BITS + 2 * BORDER_CELLS  # 6: the black square that ``size`` measures
 TOTAL_CELLS = BLACK_CELLS + 2 * QUIET_ZONE_CELLS  # 8: the whole printed label
 
-_PRINT_HALF_THICKNESS = 0.0002
+LABEL_HALF_THICKNESS = 0.0002
 """Half-thickness of the label geom (m). Its printed face stands 0.2 mm proud of ``pos``, enough to
 win the depth test against the face it lies on, small against the 3 mm pose tolerance."""
 
@@ -51,7 +51,18 @@ _PROFILE_STEP_PX = 0.1
 """Sample spacing of the intensity profiles taken across marker edges (px)."""
 
 _MIN_EDGE_CONTRAST = 30.0
-"""Grey levels a profile must span to count as an edge (a marker edge spans ~150 or more)."""
+"""Grey levels between black border and quiet zone for a side to count as an edge (rendered
+markers under the benchmark's lighting span ~200)."""
+
+_LEVEL_WINDOW = (0.45, 0.75)
+"""Where (in cells either side of an edge) the black and white levels are read."""
+
+_AREA_HALF_WINDOW = 0.6
+"""Half-width (cells) of the window an edge's area is integrated over: wide enough to hold a
+blurred step at ~3 px per cell, narrow enough to stay inside the border and the quiet zone."""
+
+_MIN_CELL_PX = 1.3
+"""Cells narrower than this (px) leave no edge profile to fit."""
 
 _MAX_REFINE_SHIFT_PX = 2.0
 """Edge refinement moving a corner further than this has locked onto something else."""
@@ -60,19 +71,25 @@ _MAX_REFINE_SHIFT_PX = 2.0
 _MJ_TO_CV = np.diag([1.0, -1.0, -1.0])
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # eq on arrays is ambiguous; compare fields explicitly
 class MarkerPose:
     """A detected marker's pose in the world frame.
 
     ``position`` is the centre of the printed black square, ``rotation`` the marker frame's axes as
     columns (x: towards the marker image's right, y: towards its top, z: out of the face), and
     ``reprojection_error_px`` the RMS distance between the detected and reprojected corners, a
-    cheap quality figure for callers that want to drop doubtful detections.
+    cheap quality figure for callers that want to drop doubtful detections. ``corners_px`` are
+    the image corners the pose was solved from (ArUco order), so a caller can gate on apparent
+    size, and ``edge_refined`` says whether ``refine_corners`` succeeded; when it did not (cells
+    under ~1.3 px, or a failed fit), the pose rests on OpenCV's corners, whose inward bias puts
+    small markers centimetres too far away.
     """
 
     position: np.ndarray
     rotation: np.ndarray
     reprojection_error_px: float
+    corners_px: np.ndarray | None = None
+    edge_refined: bool = True
 
 
 # --------------------------------------------------------------------------------------------
@@ -127,7 +144,7 @@ def _marker_material(root: mjcf.RootElement, marker_id: int, pixels: int) -> mjc
         type="2d",
         file=mjcf.Asset(_marker_png(marker_id, pixels), ".png"),
     )
-    # Matte and unlit-independent: no specular highlight may wash out the white cells.
+    # Matte: a specular highlight would wash out white cells and lift black ones.
     return root.asset.add(
         "material",
         name=name,
@@ -172,7 +189,7 @@ def add_marker(
         "geom",
         name=name if name is not None else f"aruco_{marker_id}",
         type="box",
-        size=(half, half, _PRINT_HALF_THICKNESS),
+        size=(half, half, LABEL_HALF_THICKNESS),
         pos=tuple(float(v) for v in pos),
         quat=tuple(float(v) for v in quat),
         material=_marker_material(body.root, marker_id, pixels),
@@ -247,10 +264,15 @@ def camera_extrinsics(
 def project_points(
     points_world: np.ndarray, K: np.ndarray, cam_R: np.ndarray, cam_p: np.ndarray
 ) -> np.ndarray:
-    """Project world points (N x 3) to pixels (N x 2) with ``K`` and OpenCV-style extrinsics."""
+    """Project world points (N x 3) to pixels (N x 2) with ``K`` and OpenCV-style extrinsics.
+
+    Points on or behind the camera plane have no image and come back as NaN.
+    """
     points_cam = (np.atleast_2d(points_world) - cam_p) @ cam_R
     uvw = points_cam @ K.T
-    return uvw[:, :2] / uvw[:, 2:3]
+    depth = uvw[:, 2:3]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(depth > 0, uvw[:, :2] / depth, np.nan)
 
 
 def render_rgb(
@@ -291,11 +313,11 @@ def _render(renderer: mujoco.Renderer, data: mujoco.MjData, camera: str | int) -
 
 @functools.cache
 def _detector() -> cv2.aruco.ArucoDetector:
-    """The detector, tuned for markers a few pixels per cell wide.
+    """The detector, with OpenCV's sub-pixel corner refinement.
 
-    Sub-pixel corner refinement is what makes the depth right: depth scales with the marker's
-    apparent size, so a tenth of a pixel on a 30-pixel marker is millimetres at a metre. The
-    refinement window is kept small so that it does not reach across a cell of a small marker.
+    Its corners are only the starting point for ``refine_corners``: depth scales with the
+    marker's apparent size, so a tenth of a pixel on a 20-pixel marker is ~5 mm at a metre. The
+    window is kept small so that it does not reach across a cell of a small marker.
     """
     params = cv2.aruco.DetectorParameters()
     params.cornerRefinementMethod = cv2.aruco.CORNER_REFINE_SUBPIX
@@ -321,52 +343,67 @@ def _sample_bilinear(grey: np.ndarray, points: np.ndarray) -> np.ndarray:
     return values.reshape(points.shape[:-1])
 
 
-def _edge_crossings(profiles: np.ndarray, offsets: np.ndarray) -> np.ndarray:
-    """Return, per profile (rows, dark inside to bright outside), the offset where the intensity
-    first rises through the middle of its range; NaN where there is no clean step."""
-    low = profiles.min(axis=1, keepdims=True)
-    high = profiles.max(axis=1, keepdims=True)
-    threshold = (low + high) / 2
-    above = profiles >= threshold
-    first = np.argmax(above, axis=1)
-    rows = np.arange(len(profiles))
-    valid = (first > 0) & ((high - low).ravel() > _MIN_EDGE_CONTRAST)
-    before = profiles[rows, np.maximum(first - 1, 0)]
-    after = profiles[rows, first]
-    rise = np.where(after > before, after - before, 1.0)
-    fraction = np.clip((threshold.ravel() - before) / rise, 0.0, 1.0)
+def _edge_offsets(profiles: np.ndarray, offsets: np.ndarray, cell: float) -> np.ndarray:
+    """Locate a dark-to-bright step in each profile (rows; ``offsets`` in px, 0 = current edge).
+
+    The black and white levels are the medians, over all profiles of the side, of the samples
+    0.45-0.75 cell inside (black border) and outside (quiet zone). The step then lies where the
+    area under the normalised profile says: for a step at ``e``, the integral of the normalised
+    intensity over ``[-w, w]`` is ``w - e``. Unlike a mid-level crossing this area is
+    conserved by pixel integration and by any symmetric blur, so it does not depend on where the
+    edge falls within a pixel (that phase error is what remains for edges aligned with the pixel
+    grid). Rows whose step lands outside the window are NaN.
+    """
+    in_cells = offsets / cell
+    inner = (in_cells >= -_LEVEL_WINDOW[1]) & (in_cells <= -_LEVEL_WINDOW[0])
+    outer = (in_cells >= _LEVEL_WINDOW[0]) & (in_cells <= _LEVEL_WINDOW[1])
+    black = float(np.median(profiles[:, inner]))
+    white = float(np.median(profiles[:, outer]))
+    if white - black < _MIN_EDGE_CONTRAST:
+        return np.full(len(profiles), np.nan)
+    window = np.abs(in_cells) <= _AREA_HALF_WINDOW
+    normalised = (profiles[:, window] - black) / (white - black)
     step = offsets[1] - offsets[0]
-    crossing = offsets[np.maximum(first - 1, 0)] + fraction * step
-    return np.where(valid, crossing, np.nan)
+    area = step * (normalised.sum(axis=1) - 0.5 * (normalised[:, 0] + normalised[:, -1]))
+    edge = offsets[window][-1] - area
+    half = _AREA_HALF_WINDOW * cell
+    return np.where(np.abs(edge) < half, edge, np.nan)
 
 
 def _fit_edge_line(
-    grey: np.ndarray, start: np.ndarray, end: np.ndarray, centre: np.ndarray
+    grey: np.ndarray, start: np.ndarray, end: np.ndarray, opposite: np.ndarray
 ) -> np.ndarray | None:
     """Fit the outer edge of the black square between two corner estimates.
 
     Returns the line as homogeneous ``(a, b, c)`` with ``a*u + b*v + c = 0``, or None. Profiles
-    are taken across the edge over +-0.8 cell: inside lies the 1-cell black border, outside the
-    1-cell quiet zone, so each profile holds one clean dark-to-bright step whatever the data bits.
+    are taken across the edge within 0.75 cell of it: inside lies the 1-cell black border,
+    outside the 1-cell quiet zone, so each profile holds one clean step whatever the data bits
+    and whatever surrounds the label (the quiet zone may end at the object's edge).
     """
     side = end - start
     length = float(np.linalg.norm(side))
-    if length < 4 * BLACK_CELLS / 3:  # under ~1.3 px per cell there is no edge to fit
+    if length < BLACK_CELLS * _MIN_CELL_PX:
         return None
     along = side / length
     normal = np.array([-along[1], along[0]])
-    if normal @ ((start + end) / 2 - centre) < 0:
-        normal = -normal  # point outwards, from black border to white quiet zone
-    cell = length / BLACK_CELLS
+    # Distance of the opposite side's corners across this edge: its sixth is the cell size
+    # *across* the edge, which foreshortening can make much smaller than length / 6.
+    across = float(np.mean((start - opposite) @ normal))
+    if across < 0:
+        normal, across = -normal, -across  # point outwards, from black border to quiet zone
+    cell = across / BLACK_CELLS
+    if cell < _MIN_CELL_PX:
+        return None
     fractions = np.linspace(0.15, 0.85, max(8, int(length * 0.7)))  # keep clear of the corners
-    offsets = np.arange(-0.8 * cell, 0.8 * cell + 1e-9, _PROFILE_STEP_PX)
+    reach = _LEVEL_WINDOW[1] * cell
+    offsets = np.arange(-reach, reach + 1e-9, _PROFILE_STEP_PX)
     bases = start + np.outer(fractions, side)
     samples = bases[:, None, :] + offsets[None, :, None] * normal
-    crossing = _edge_crossings(_sample_bilinear(grey, samples), offsets)
-    keep = np.isfinite(crossing)
+    edge = _edge_offsets(_sample_bilinear(grey, samples), offsets, cell)
+    keep = np.isfinite(edge)
     if keep.sum() < 4:
         return None
-    edge_points = bases[keep] + crossing[keep, None] * normal
+    edge_points = bases[keep] + edge[keep, None] * normal
     mean = edge_points.mean(axis=0)
     direction = np.linalg.svd(edge_points - mean)[2][0]
     line_normal = np.array([-direction[1], direction[0]])
@@ -377,26 +414,37 @@ def refine_corners(grey: np.ndarray, corners: np.ndarray, iterations: int = 2) -
     """Move the four corners (4 x 2, ArUco order) to the intersections of fitted edge lines.
 
     Why: OpenCV's sub-pixel refinement is meant for chessboard saddles; on the L-shaped outer
-    corner of a marker it settles about 0.2 px inside the square, which shrinks the marker and
-    (depth being focal length x size / apparent size) puts a 50-pixel marker ~4 mm too far away.
-    Edges of a blurred step cross mid-level at the true edge, so lines fitted to those crossings
-    meet at unbiased corners (measured: the 4 mm error falls to ~0.4 mm). If a fit fails, or
-    moves a corner by more than 2 px, the input corners are returned unchanged.
+    corner of a marker it settles 0.1-0.2 px inside the square, which shrinks the marker, and
+    depth being focal length x size / apparent size, puts a 50-pixel marker 4-6 mm and a 20-pixel
+    one up to ~30 mm too far away. Straight edges located by their area (``_edge_offsets``)
+    meet at nearly unbiased corners: measured on 640x480 renders at ~0.9 m, 0.4 mm mean error
+    for a 20-pixel marker and 0.2 mm for a 50-pixel one. If a fit fails, or moves a corner by
+    more than 2 px, the input corners are returned unchanged.
     """
+    return _refine_corners(grey, corners, iterations)[0]
+
+
+def _refine_corners(
+    grey: np.ndarray, corners: np.ndarray, iterations: int
+) -> tuple[np.ndarray, bool]:
+    """``refine_corners``, also saying whether the refinement succeeded."""
     grey = np.asarray(grey, dtype=np.float32)
-    current = np.asarray(corners, dtype=np.float64)
+    start = np.asarray(corners, dtype=np.float64)
+    current = start
     for _ in range(iterations):
-        centre = current.mean(axis=0)
-        lines = [_fit_edge_line(grey, current[i], current[(i + 1) % 4], centre) for i in range(4)]
+        lines = [
+            _fit_edge_line(grey, current[i], current[(i + 1) % 4], current[[(i + 2) % 4, i - 1]])
+            for i in range(4)
+        ]
         if any(line is None for line in lines):
-            return np.asarray(corners, dtype=np.float64)
-        meet = [np.cross(lines[i - 1], lines[i]) for i in range(4)]
-        if any(abs(m[2]) < 1e-12 for m in meet):
-            return np.asarray(corners, dtype=np.float64)
-        current = np.array([m[:2] / m[2] for m in meet])
-    if np.abs(current - corners).max() > _MAX_REFINE_SHIFT_PX:
-        return np.asarray(corners, dtype=np.float64)
-    return current
+            return start, False
+        meets = [np.cross(lines[i - 1], lines[i]) for i in range(4)]
+        if any(abs(meet[2]) < 1e-12 for meet in meets):
+            return start, False
+        current = np.array([meet[:2] / meet[2] for meet in meets])
+    if np.abs(current - start).max() > _MAX_REFINE_SHIFT_PX:
+        return start, False
+    return current, True
 
 
 def _solve_marker(
@@ -434,6 +482,12 @@ def detect_markers(
     tracker, not an error. ``cam_R``/``cam_p`` are OpenCV-style extrinsics (``camera_extrinsics``).
     If an id appears more than once, the largest appearance (the most precise) wins. The image is
     assumed undistorted, which rendered images are.
+
+    Accuracy (640x480, fovy 45, measured over 30 random placements each): a 3 cm marker at
+    0.92 m (~20 px wide) 0.4 mm mean / 1.6 mm worst, a 7.5 cm one 0.2 / 0.4 mm, yaw within
+    0.2 degrees. At 1.1 m the 3 cm marker's worst case grows to ~5.5 mm, and at 1.4 m (~12 px)
+    it is missed or off by centimetres, with IPPE's mirror solution now and then chosen: keep
+    markers at least ~20 px wide, or gate on ``corners_px``/``edge_refined``.
     """
     grey = _to_grey(rgb)
     corners_list, ids, _rejected = _detector().detectMarkers(grey)
@@ -443,7 +497,7 @@ def detect_markers(
     for corners, marker_id in zip(corners_list, ids.ravel().tolist(), strict=True):
         if marker_id not in marker_sizes:
             continue
-        corners_px = refine_corners(grey, corners.reshape(4, 2).astype(np.float64))
+        corners_px, refined = _refine_corners(grey, corners.reshape(4, 2), iterations=2)
         solved = _solve_marker(corners_px, marker_sizes[marker_id], K)
         if solved is None:
             continue
@@ -455,6 +509,8 @@ def detect_markers(
             position=cam_R @ t_cm + cam_p,
             rotation=cam_R @ rotation_cm,
             reprojection_error_px=rms,
+            corners_px=corners_px,
+            edge_refined=refined,
         )
         best[marker_id] = (area, pose)
     return {marker_id: pose for marker_id, (_, pose) in best.items()}

@@ -29,7 +29,8 @@ def _load(kind: str, stem: str) -> mjcf.RootElement:
     return mjcf.from_path(str(data_dir("assets") / kind / f"{stem}.xml"))
 
 
-def _attach_robot(arena: mjcf.RootElement, robot: RobotSpec) -> None:
+def attach_robot(arena: mjcf.RootElement, robot: RobotSpec) -> None:
+    """Attach the arm with its gripper at the robot's mount pose."""
     arm = _load("robots", robot.arm_file)
     gripper = _load("robots", robot.gripper_file)
     gripper.model = "gripper"
@@ -65,7 +66,10 @@ def compose(task: TaskSpec) -> mjcf.RootElement:
     """Build the MJCF of a task's scene (robot at home, objects at their nominal poses)."""
     arena = _load("scenes", task.scene)
     robot = get_robot(task.robot)
-    _attach_robot(arena, robot)
+    attach_robot(arena, robot)
+    # The base sits on the table top: its and the shoulder's capsules overlap the table by design.
+    for body in ("arm/base", "arm/shoulder_link"):
+        arena.contact.add("exclude", body1="table", body2=body)
     for obj in task.objects:
         for i in range(obj.count):
             _attach_object(arena, obj, i)

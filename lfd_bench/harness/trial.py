@@ -1,0 +1,128 @@
+"""One trial, start to finish: place, perceive, plan, execute, judge.
+
+Everything a trial draws comes from its own seed, split into independent streams (placement,
+perception noise, planning), so trial *i* is the same placement for every learner, perception
+mode and worker count. A planning failure or unstable physics is a recorded failure, not a crash.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from functools import cache
+from typing import Any
+
+import mujoco
+import numpy as np
+
+from lfd_bench.evaluation.success import evaluate_success
+from lfd_bench.exceptions import PhysicsUnstableError, PlanningError
+from lfd_bench.harness.results import TrialResult
+from lfd_bench.learners.base import PlanningContext, Skill, get_learner
+from lfd_bench.perception.localize import Perception, get_perception, pose_errors
+from lfd_bench.planning.ik import arm_ik
+from lfd_bench.sim.executor import Executor, Trace
+from lfd_bench.sim.placement import sample_placement
+from lfd_bench.sim.scene import Scene, scene_for
+from lfd_bench.tasks import get_task
+
+PLACEMENT, PERCEPTION, PLANNING = 0, 1, 2
+
+
+def trial_seed(master_seed: int, trial: int) -> int:
+    """The seed of trial ``trial``: child ``trial`` of ``SeedSequence(master_seed)``."""
+    child = np.random.SeedSequence(master_seed, spawn_key=(trial,))
+    return int(child.generate_state(1, dtype=np.uint32)[0])
+
+
+def stream(seed: int, purpose: int) -> np.random.Generator:
+    return np.random.default_rng([seed, purpose])
+
+
+@dataclass(frozen=True)
+class TrialSpec:
+    """Everything a worker needs to run one trial (plain data: it crosses process boundaries)."""
+
+    task: str
+    learner: str
+    skill: dict[str, Any]
+    trial: int
+    seed: int
+    perception: str
+    position_noise: float = 0.0
+    yaw_noise: float = 0.0
+
+
+@cache
+def _skill(learner: str, task: str, skill_json: str) -> Skill:
+    import json
+
+    return get_learner(learner).skill_from_dict(json.loads(skill_json), get_task(task))
+
+
+@cache
+def _perception(name: str, position_noise: float, yaw_noise: float) -> Perception:
+    return get_perception(name, position_noise, yaw_noise)
+
+
+def prepare(scene: Scene, seed: int) -> None:
+    """Put the scene in the trial's start state."""
+    rng = stream(seed, PLACEMENT)
+    scene.reset(sample_placement(scene.task, rng), rng)
+
+
+def run_trial(spec: TrialSpec, *, keep_trace: bool = False) -> tuple[TrialResult, Trace | None]:
+    """Run one trial in this process; returns its result (and the execution trace if asked)."""
+    import json
+
+    start = time.perf_counter()
+    task = get_task(spec.task)
+    scene = scene_for(spec.task)
+    skill = _skill(spec.learner, spec.task, json.dumps(spec.skill, sort_keys=True))
+    prepare(scene, spec.seed)
+    steps = int(round(0.3 / scene.model.opt.timestep))  # the settling in reset
+    metrics: dict[str, float] = {}
+    failure: str | None = None
+    success = False
+    trace = None
+    perception = _perception(spec.perception, spec.position_noise, spec.yaw_noise)
+    estimates = perception.localize(scene, stream(spec.seed, PERCEPTION))
+    metrics.update(pose_errors(scene, estimates))
+    missing = [o.name for o in task.rigid_objects if o.name not in estimates]
+    try:
+        if missing:
+            raise PlanningError(f"not detected: {', '.join(missing)}")
+        ctx = PlanningContext(task, arm_ik(task.robot), scene.arm_q(), scene.model.opt.timestep)
+        plan = skill.plan(estimates, ctx, stream(spec.seed, PLANNING))
+        if plan.duration > task.time_limit_s:
+            raise PlanningError(f"plan takes {plan.duration:.0f} s, over the {task.time_limit_s:.0f} s limit")
+        trace = Executor(scene, task.time_limit_s).run(plan)
+        steps += trace.sim_steps
+        metrics["execution_time_s"] = trace.execution_s
+        success, failure, outcome = evaluate_success(scene)
+        metrics.update(outcome)
+    except PlanningError as exc:
+        failure = f"plan failed: {exc}"
+    except PhysicsUnstableError:
+        failure = "physics unstable"
+    result = TrialResult(
+        task=spec.task, learner=spec.learner, trial=spec.trial, seed=spec.seed, success=bool(success),
+        failure=None if success else (failure or "unspecified"), metrics=metrics, sim_steps=steps,
+        wall_s=time.perf_counter() - start,
+    )
+    return result, (trace if keep_trace else None)
+
+
+def run_trial_worker(spec: TrialSpec) -> TrialResult:
+    """Process-pool entry point."""
+    return run_trial(spec)[0]
+
+
+def raw_step_rate(task_id: str, steps: int = 3000) -> float:
+    """Raw ``mj_step`` rate (steps/s) of a task's scene from a trial start state, no harness."""
+    scene = scene_for(task_id)
+    prepare(scene, 0)
+    m, d = scene.model, scene.data
+    t0 = time.perf_counter()
+    mujoco.mj_step(m, d, nstep=steps)
+    return steps / (time.perf_counter() - t0)

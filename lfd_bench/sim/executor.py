@@ -1,0 +1,102 @@
+"""The executor: follows a :class:`~lfd_bench.planning.plan.Plan` in the physics, nothing more.
+
+Arm segments are streamed to the position servos at the physics rate with velocity feed-forward,
+as industrial servo drives do: the servos are PD loops (force = kp (ctrl - q) - kv qd), so the
+set-point is shifted by (kv / kp) qd_desired and the loop tracks the desired velocity instead of
+lagging by kv/kp seconds' worth of motion. Gripper segments set the
+gripper command and hold the arm. After the plan the scene runs a short settling period so the
+success predicate judges objects at rest. Divergence (NaN, MuJoCo's bad-acceleration warning) is
+raised as :class:`~lfd_bench.exceptions.PhysicsUnstableError`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+
+from lfd_bench.exceptions import PhysicsUnstableError
+from lfd_bench.planning.plan import ArmSegment, Plan, interpolate
+from lfd_bench.sim.scene import Scene
+
+TRACE_HZ = 25.0
+SETTLE_S = 1.0
+"""Seconds the scene runs after the plan before success is judged (objects come to rest)."""
+
+
+@dataclass
+class Trace:
+    """What happened while executing: TCP positions at a few Hz, timings, step count."""
+
+    t: list[float] = field(default_factory=list)
+    tcp: list[np.ndarray] = field(default_factory=list)
+    q: list[np.ndarray] = field(default_factory=list)
+    segment_end_t: list[float] = field(default_factory=list)
+    sim_steps: int = 0
+    execution_s: float = 0.0
+
+    def arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        return np.asarray(self.t), np.asarray(self.tcp), np.asarray(self.q)
+
+
+def _sample(values: np.ndarray, times: np.ndarray, t: float) -> np.ndarray:
+    i = min(int(np.searchsorted(times, t)), len(times) - 1)
+    return values[i]
+
+
+def _check_stable(scene: Scene) -> None:
+    d = scene.data
+    bad = d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number
+    if bad or not np.isfinite(d.qacc).all() or not np.isfinite(d.qpos).all():
+        raise PhysicsUnstableError("physics unstable")
+
+
+class Executor:
+    """Runs plans on a scene; one executor per scene."""
+
+    def __init__(self, scene: Scene, time_limit_s: float) -> None:
+        self.scene = scene
+        self.time_limit_s = time_limit_s
+        self.dt = scene.model.opt.timestep
+        self._trace_every = max(1, int(round(1.0 / (TRACE_HZ * self.dt))))
+        m = scene.model
+        self._kv_over_kp = -m.actuator_biasprm[scene.arm_act, 2] / m.actuator_gainprm[scene.arm_act, 0]
+
+    def _step(self, trace: Trace) -> None:
+        s = self.scene
+        mujoco.mj_step(s.model, s.data)
+        trace.sim_steps += 1
+        if trace.sim_steps % self._trace_every == 0:
+            _check_stable(s)
+            trace.t.append(float(s.data.time))
+            trace.tcp.append(s.data.site_xpos[s.tcp_site].copy())
+            trace.q.append(s.arm_q())
+
+    def run(self, plan: Plan) -> Trace:
+        s = self.scene
+        trace = Trace()
+        start = float(s.data.time)
+        hold = s.data.ctrl[s.arm_act].copy()
+        for segment in plan.segments:
+            n = int(round(segment.duration / self.dt))
+            if isinstance(segment, ArmSegment):
+                qd = np.gradient(segment.q, segment.t, axis=0)
+                for i in range(1, n + 1):
+                    t = i * self.dt
+                    s.data.ctrl[s.arm_act] = interpolate(segment, t) + self._kv_over_kp * _sample(qd, segment.t, t)
+                    self._step(trace)
+                hold = segment.q[-1]
+            else:
+                s.data.ctrl[s.gripper_act] = segment.command
+                s.data.ctrl[s.arm_act] = hold
+                for _ in range(n):
+                    self._step(trace)
+            trace.segment_end_t.append(float(s.data.time) - start)
+            if s.data.time - start > self.time_limit_s:
+                break
+        trace.execution_s = float(s.data.time) - start
+        for _ in range(int(round(SETTLE_S / self.dt))):
+            self._step(trace)
+        _check_stable(s)
+        return trace
