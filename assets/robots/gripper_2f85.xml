@@ -8,6 +8,7 @@
   One actuator drives a fixed tendon over both fingers, like the real single-motor drive:
   ctrl 0 = open, 1 = closed. The grip force is capped by forcerange: 80 N on the tendon, i.e.
   40 N per pad, inside the real 20-235 N range and >> m*g/(2*mu) for every object we lift.
+  gravcomp on every body: the UR controller compensates the tool's weight (its payload setting).
   Pads: two boxes per finger (more contact points), friction 1.0, priority 1 so the pad's
   friction and solref win over the object's (Menagerie 2F-85 README).
 -->
@@ -30,7 +31,7 @@
   </default>
 
   <worldbody>
-    <body name="base" childclass="2f85">
+    <body name="base" childclass="2f85" gravcomp="1">
       <inertial mass="0.777" pos="0 0 0.04" diaginertia="0.0012 0.0012 0.0008"/>
       <geom class="g_visual" type="cylinder" size="0.038 0.035" pos="0 0 0.035"/>
       <geom type="cylinder" size="0.038 0.035" pos="0 0 0.035" group="3"/>
@@ -38,7 +39,7 @@
       <geom type="box" size="0.05 0.015 0.012" pos="0 0 0.082" group="3"/>
       <site name="pinch" pos="0 0 0.145"/>
       <!-- Fingers close along x. Joint q = travel from fully open; each finger travels 42.5 mm. -->
-      <body name="left_finger" pos="0.0465 0 0.094">
+      <body name="left_finger" pos="0.0465 0 0.094" gravcomp="1">
         <inertial mass="0.06" pos="0 0 0.03" diaginertia="2e-5 2e-5 1e-5"/>
         <joint name="left_finger" axis="-1 0 0"/>
         <geom class="g_visual" type="box" size="0.006 0.012 0.028" pos="0.004 0 0.025" rgba="0.25 0.25 0.25 1"/>
@@ -46,7 +47,7 @@
         <geom class="pad" pos="0 0 0.0415"/>
         <geom class="pad" pos="0 0 0.060"/>
       </body>
-      <body name="right_finger" pos="-0.0465 0 0.094">
+      <body name="right_finger" pos="-0.0465 0 0.094" gravcomp="1">
         <inertial mass="0.06" pos="0 0 0.03" diaginertia="2e-5 2e-5 1e-5"/>
         <joint name="right_finger" axis="1 0 0"/>
         <geom class="g_visual" type="box" size="0.006 0.012 0.028" pos="-0.004 0 0.025" rgba="0.25 0.25 0.25 1"/>

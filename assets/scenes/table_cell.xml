@@ -10,7 +10,7 @@
   <size memory="20M"/>
 
   <visual>
-    <headlight ambient="0.35 0.35 0.35" diffuse="0.45 0.45 0.45" specular="0 0 0"/>
+    <headlight ambient="0.3 0.3 0.3" diffuse="0.3 0.3 0.3" specular="0 0 0"/>
     <quality shadowsize="2048"/>
     <global offwidth="1280" offheight="960"/>
   </visual>
@@ -23,7 +23,8 @@
   </asset>
 
   <worldbody>
-    <light name="key" pos="0.4 -0.6 2.2" dir="0 0.25 -1" diffuse="0.55 0.55 0.55" specular="0.1 0.1 0.1"
+    <!-- Headlight + key light sum below 1, so white marker cells do not clip (ArUco needs edges). -->
+    <light name="key" pos="0.4 -0.6 2.2" dir="0 0.25 -1" diffuse="0.3 0.3 0.3" specular="0 0 0"
            castshadow="false"/>
     <geom name="floor" type="plane" size="3 3 0.05" pos="0 0 -0.75" material="floor" contype="0"
           conaffinity="0"/>

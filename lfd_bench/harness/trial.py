@@ -8,6 +8,7 @@ mode and worker count. A planning failure or unstable physics is a recorded fail
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cache
 from typing import Any
@@ -71,8 +72,12 @@ def prepare(scene: Scene, seed: int) -> None:
     scene.reset(sample_placement(scene.task, rng), rng)
 
 
-def run_trial(spec: TrialSpec, *, keep_trace: bool = False) -> tuple[TrialResult, Trace | None]:
-    """Run one trial in this process; returns its result (and the execution trace if asked)."""
+def run_trial(spec: TrialSpec, *, keep_trace: bool = False,
+              on_sample: Callable[[Scene], None] | None = None) -> tuple[TrialResult, Trace | None]:
+    """Run one trial in this process; returns its result (and the execution trace if asked).
+
+    ``on_sample`` is called at every trace sample of the execution (for videos).
+    """
     import json
 
     start = time.perf_counter()
@@ -87,7 +92,11 @@ def run_trial(spec: TrialSpec, *, keep_trace: bool = False) -> tuple[TrialResult
     trace = None
     perception = _perception(spec.perception, spec.position_noise, spec.yaw_noise)
     estimates = perception.localize(scene, stream(spec.seed, PERCEPTION))
-    metrics.update(pose_errors(scene, estimates))
+    errors = pose_errors(scene, estimates)
+    metrics.update(errors)
+    positional = [v for k, v in errors.items() if k.startswith("pose_error_mm/")]
+    if positional:
+        metrics["pose_error_mm"] = max(positional)
     missing = [o.name for o in task.rigid_objects if o.name not in estimates]
     try:
         if missing:
@@ -96,7 +105,7 @@ def run_trial(spec: TrialSpec, *, keep_trace: bool = False) -> tuple[TrialResult
         plan = skill.plan(estimates, ctx, stream(spec.seed, PLANNING))
         if plan.duration > task.time_limit_s:
             raise PlanningError(f"plan takes {plan.duration:.0f} s, over the {task.time_limit_s:.0f} s limit")
-        trace = Executor(scene, task.time_limit_s).run(plan)
+        trace = Executor(scene, task.time_limit_s, on_sample).run(plan)
         steps += trace.sim_steps
         metrics["execution_time_s"] = trace.execution_s
         success, failure, outcome = evaluate_success(scene)

@@ -79,11 +79,21 @@ def taught_steps(demo: Demonstration, task: TaskSpec) -> list[TaughtStep]:
 
 
 def teaching_metrics(demo: Demonstration) -> dict[str, float]:
-    """Teaching time (first to last button press) and the number of interface actions."""
-    buttons = [e for e in demo.events]
-    if not buttons:
+    """Teaching time and interface actions, as the paper's Tables 1-2 report them.
+
+    The session starts at t = 0; teaching time is until the last button press. A sub-skill's
+    teaching time runs from the previous sub-skill's last press to its own last press, so the
+    parts add up to the total. ``interactions`` counts button presses.
+    """
+    events = sorted(demo.events, key=lambda e: e.t)
+    if not events:
         return {"teaching_time_s": float("nan"), "interactions": 0.0}
-    return {
-        "teaching_time_s": buttons[-1].t - buttons[0].t,
-        "interactions": float(len(buttons)),
-    }
+    out = {"teaching_time_s": events[-1].t, "interactions": float(len(events))}
+    last_press: dict[str, float] = {}
+    for e in events:
+        last_press[str(e.info.get("subskill"))] = e.t
+    previous = 0.0
+    for subskill, t in last_press.items():
+        out[f"teaching_time_s/{subskill}"] = t - previous
+        previous = t
+    return out

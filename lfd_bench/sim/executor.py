@@ -11,13 +11,14 @@ raised as :class:`~lfd_bench.exceptions.PhysicsUnstableError`.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import mujoco
 import numpy as np
 
 from lfd_bench.exceptions import PhysicsUnstableError
-from lfd_bench.planning.plan import ArmSegment, Plan, interpolate
+from lfd_bench.planning.plan import ArmSegment, Plan
 from lfd_bench.sim.scene import Scene
 
 TRACE_HZ = 25.0
@@ -40,11 +41,6 @@ class Trace:
         return np.asarray(self.t), np.asarray(self.tcp), np.asarray(self.q)
 
 
-def _sample(values: np.ndarray, times: np.ndarray, t: float) -> np.ndarray:
-    i = min(int(np.searchsorted(times, t)), len(times) - 1)
-    return values[i]
-
-
 def _check_stable(scene: Scene) -> None:
     d = scene.data
     bad = d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number
@@ -55,13 +51,25 @@ def _check_stable(scene: Scene) -> None:
 class Executor:
     """Runs plans on a scene; one executor per scene."""
 
-    def __init__(self, scene: Scene, time_limit_s: float) -> None:
+    def __init__(self, scene: Scene, time_limit_s: float,
+                 on_sample: Callable[[Scene], None] | None = None) -> None:
         self.scene = scene
+        self.on_sample = on_sample
+        """Called at every trace sample (25 Hz): video recording hooks in here."""
         self.time_limit_s = time_limit_s
         self.dt = scene.model.opt.timestep
         self._trace_every = max(1, int(round(1.0 / (TRACE_HZ * self.dt))))
         m = scene.model
         self._kv_over_kp = -m.actuator_biasprm[scene.arm_act, 2] / m.actuator_gainprm[scene.arm_act, 0]
+
+    def _setpoints(self, segment: ArmSegment, n: int) -> np.ndarray:
+        """Servo set-points for each physics step of a segment, velocity feed-forward included."""
+        t = np.arange(1, n + 1) * self.dt
+        qd = np.gradient(segment.q, segment.t, axis=0)
+        cols = range(segment.q.shape[1])
+        q = np.stack([np.interp(t, segment.t, segment.q[:, j]) for j in cols], axis=1)
+        v = np.stack([np.interp(t, segment.t, qd[:, j]) for j in cols], axis=1)
+        return q + self._kv_over_kp * v
 
     def _step(self, trace: Trace) -> None:
         s = self.scene
@@ -72,6 +80,8 @@ class Executor:
             trace.t.append(float(s.data.time))
             trace.tcp.append(s.data.site_xpos[s.tcp_site].copy())
             trace.q.append(s.arm_q())
+            if self.on_sample is not None:
+                self.on_sample(s)
 
     def run(self, plan: Plan) -> Trace:
         s = self.scene
@@ -81,10 +91,8 @@ class Executor:
         for segment in plan.segments:
             n = int(round(segment.duration / self.dt))
             if isinstance(segment, ArmSegment):
-                qd = np.gradient(segment.q, segment.t, axis=0)
-                for i in range(1, n + 1):
-                    t = i * self.dt
-                    s.data.ctrl[s.arm_act] = interpolate(segment, t) + self._kv_over_kp * _sample(qd, segment.t, t)
+                for target in self._setpoints(segment, n):
+                    s.data.ctrl[s.arm_act] = target
                     self._step(trace)
                 hold = segment.q[-1]
             else:
@@ -96,6 +104,7 @@ class Executor:
             if s.data.time - start > self.time_limit_s:
                 break
         trace.execution_s = float(s.data.time) - start
+        s.data.ctrl[s.arm_act] = hold  # settle at the last set-point, without feed-forward
         for _ in range(int(round(SETTLE_S / self.dt))):
             self._step(trace)
         _check_stable(s)

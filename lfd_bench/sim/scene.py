@@ -139,9 +139,12 @@ class Scene:
         mujoco.mj_resetData(self.model, self.data)
         self.set_arm(self.robot.home_array)
         self.data.ctrl[self.gripper_act] = self.robot.gripper_open
+        nominal = {o.name: Pose(np.array(o.pos), yaw_quat(0.0)) for o in self.task.rigid_objects}
+        for name, pose in nominal.items():
+            self.set_object_pose(name, pose)
         for obj in self.task.objects:
-            if not obj.is_particles:
-                self.set_object_pose(obj.name, Pose(np.array(obj.pos), yaw_quat(0.0)))
+            if obj.is_particles:
+                self._fill(obj, nominal[obj.fill], np.random.default_rng(0))
         mujoco.mj_forward(self.model, self.data)
 
     def reset(self, placement: dict[str, Pose], rng: np.random.Generator) -> None:

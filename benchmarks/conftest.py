@@ -1,0 +1,5 @@
+"""Benchmarks render (vision perception): headless EGL unless the caller chose a backend."""
+
+import os
+
+os.environ.setdefault("MUJOCO_GL", "egl")

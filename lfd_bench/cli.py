@@ -1,0 +1,258 @@
+"""The ``lfd-bench`` command line. Thin: parses arguments and calls the package.
+
+Every user error ends as one line on stderr and exit code 2 (no traceback); an interrupted run
+keeps what it wrote and says how to resume it.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+from lfd_bench.exceptions import InvalidArgumentError, LfdBenchError
+
+EPILOG = """examples:
+  lfd-bench reproduce kinesthetic              the paper's table, frozen 'paper' split
+  lfd-bench reproduce kinesthetic --split fresh --trials 30
+  lfd-bench run kinesthetic/pick-place-block-v1 --learner dmp --trials 20 --out runs/pp
+  lfd-bench demo kinesthetic/pour-water-v1 --seed 3 --out pour.npz
+  lfd-bench fit pour.npz --learner dmp --out pour.dmp.json
+  lfd-bench check                              regression check against benchmarks/baselines
+"""
+
+
+def _positive(kind: str):
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{kind} must be a whole number, got {text!r}") from None
+        if value < 1:
+            raise argparse.ArgumentTypeError(f"{kind} must be at least 1, got {value}")
+        return value
+
+    return parse
+
+
+def _seed(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"seed must be a non-negative integer, got {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"seed must be a non-negative integer, got {value}")
+    return value
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse that exits 2 with one line (what is wrong, and where to get help)."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="lfd-bench", description="Rebuilt Learning-from-Demonstration experiments in "
+                "MuJoCo: scripted demonstrators, learners, randomised trials, paper-vs-simulation tables.",
+                epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    s = sub.add_parser("list", help="suites, tasks (versioned ids) and learners")
+    s.add_argument("--json", action="store_true", help="machine-readable output")
+
+    s = sub.add_parser("demo", help="record one scripted demonstration to a .npz file")
+    s.add_argument("task", help="task id, e.g. kinesthetic/pick-place-block-v1")
+    s.add_argument("--seed", type=_seed, default=0, help="demonstrator seed (speed, tremor, pauses)")
+    s.add_argument("--out", type=Path, required=True, help="output .npz file")
+
+    s = sub.add_parser("fit", help="learn a skill from demonstration files")
+    s.add_argument("demos", type=Path, nargs="+", help="demonstration .npz files of one task")
+    s.add_argument("--learner", required=True, help="learner name (see lfd-bench list)")
+    s.add_argument("--out", type=Path, required=True, help="output skill .json file")
+
+    s = sub.add_parser("run", help="run randomised trials of one task with one learner")
+    s.add_argument("task", help="task id")
+    s.add_argument("--learner", required=True, help="learner name")
+    s.add_argument("--skill", type=Path, help="skill .json (default: demonstrate and fit now)")
+    s.add_argument("--trials", type=_positive("--trials"), default=10)
+    s.add_argument("--seed", type=_seed, default=0, help="master seed; trial i is the same for any learner")
+    s.add_argument("--workers", type=_positive("--workers"), default=1, help="processes")
+    s.add_argument("--out", type=Path, required=True, help="run directory (trials.jsonl, summary.json)")
+    s.add_argument("--json", type=Path, help="also write the summary here")
+    s.add_argument("--resume", action="store_true", help="continue a run in --out")
+    s.add_argument("--perception", choices=("vision", "oracle"), help="default: the task's (vision)")
+    s.add_argument("--position-noise", type=float, default=0.0, help="oracle noise std (m)")
+    s.add_argument("--video", type=Path, help="write an .mp4 of trial 0")
+    s.add_argument("--plots", type=Path, help="write demonstrated-vs-generated trajectory PNGs here")
+
+    s = sub.add_parser("reproduce", help="a paper's table: all its tasks and learners")
+    s.add_argument("suite", help="suite name or 'all'")
+    s.add_argument("--trials", type=_positive("--trials"), help="trials per task (default: the paper's)")
+    s.add_argument("--seed", type=_seed, help="master seed (only with --split fresh)")
+    s.add_argument("--split", choices=("paper", "fresh"), default="paper",
+                   help="paper: the frozen seed behind the baselines; fresh: a new seed")
+    s.add_argument("--workers", type=_positive("--workers"), default=2)
+    s.add_argument("--out", type=Path, help="run directory (default runs/<suite>-<split>-<seed>)")
+    s.add_argument("--json", type=Path, help="also write the summary here")
+    s.add_argument("--resume", action="store_true", help="continue a run in --out")
+    s.add_argument("--perception", choices=("vision", "oracle"), help="override the tasks' default")
+
+    s = sub.add_parser("check", help="rerun the frozen paper split and compare with the baselines")
+    s.add_argument("--baseline", type=Path, help="directory of <suite>.json baselines")
+    s.add_argument("--workers", type=_positive("--workers"), default=2)
+    s.add_argument("--out", type=Path, help="run directory (default: a temporary one)")
+    return p
+
+
+def _cmd_list(args: argparse.Namespace) -> int:
+    from lfd_bench.harness.suites import SUITES
+    from lfd_bench.learners.base import learner_names
+    from lfd_bench.tasks import registry
+
+    reg = registry()
+    data = {"suites": {s: reg.ids(s) for s in reg.suites()}, "learners": learner_names(),
+            "suite_learners": {n: list(s.learners) for n, s in SUITES.items()}}
+    if args.json:
+        print(json.dumps(data, indent=2))
+        return 0
+    for suite, ids in data["suites"].items():
+        print(f"suite {suite}  (learners: {', '.join(data['suite_learners'].get(suite, []))})")
+        for t in ids:
+            print(f"  {t:40s} {reg.get(t).title}")
+    print("learners: " + ", ".join(data["learners"]))
+    return 0
+
+
+def _cmd_demo(args: argparse.Namespace) -> int:
+    from lfd_bench.harness.pipeline import record_demo
+    from lfd_bench.learners.taught_steps import teaching_metrics
+    from lfd_bench.tasks import get_task
+
+    demo = record_demo(get_task(args.task), args.seed)
+    demo.save(args.out)
+    m = teaching_metrics(demo)
+    print(f"{args.out}: {demo.task} seed {demo.seed}, {demo.duration:.1f} s, "
+          f"{int(m['interactions'])} button presses, task done by the demonstrator: {demo.meta.get('task_success')}")
+    return 0
+
+
+def _cmd_fit(args: argparse.Namespace) -> int:
+    from lfd_bench.demo.record import load_demonstration
+    from lfd_bench.learners.base import get_learner, save_skill
+    from lfd_bench.tasks import get_task
+
+    learner = get_learner(args.learner)
+    demos = [load_demonstration(p) for p in args.demos]
+    tasks = {d.task for d in demos}
+    if len(tasks) != 1:
+        raise InvalidArgumentError(f"demonstrations of several tasks given: {sorted(tasks)}")
+    task = get_task(tasks.pop())
+    skill = learner.fit(demos, task)
+    save_skill(skill, args.learner, task, args.out)
+    print(f"{args.out}: {args.learner} skill for {task.id} from {len(demos)} demonstration(s)")
+    return 0
+
+
+def _print_table(summary: dict[str, Any], suite: str) -> None:
+    from lfd_bench.harness.suites import get_suite
+    from lfd_bench.harness.tables import format_failures, format_table
+
+    print(format_table(summary["results"], list(get_suite(suite).columns)))
+    failures = format_failures(summary["results"])
+    if failures:
+        print("\n" + failures)
+    for row in summary["results"]:
+        if row.get("harness_overhead"):
+            print(f"{row['task']} / {row['learner']}: raw mj_step {row['mj_step_rate']:.0f} steps/s, "
+                  f"trial wall time = {row['harness_overhead']:.2f} x raw stepping")
+
+
+def _cmd_run(args: argparse.Namespace) -> int:
+    from lfd_bench.harness.media import write_plots, write_video
+    from lfd_bench.harness.pipeline import make_summary, prepare_task, summary_rows, trial_specs
+    from lfd_bench.harness.runner import run_trials
+    from lfd_bench.harness.store import TrialStore
+    from lfd_bench.learners.base import get_learner
+    from lfd_bench.tasks import get_task
+
+    task = get_task(args.task)
+    get_learner(args.learner)
+    config = {"task": task.id, "learner": args.learner, "seed": args.seed, "perception": args.perception,
+              "skill": str(args.skill) if args.skill else None}
+    store = TrialStore(args.out, config, args.resume)
+    prepared = prepare_task(task, [args.learner], args.seed, args.out, args.skill)
+    specs = trial_specs(prepared, args.trials, args.seed, args.perception, args.position_noise)
+    results = run_trials(specs, store, args.workers, desc=f"{task.id} / {args.learner}")
+    summary = make_summary(args.seed, "custom", summary_rows([prepared], results), results, task.suite)
+    store.write_summary(summary, args.json)
+    _print_table(summary, task.suite)
+    if args.video:
+        print(f"video of trial 0: {write_video(specs[0], args.video)}")
+    if args.plots:
+        for path in write_plots(prepared, specs[0], args.plots):
+            print(f"plot: {path}")
+    print(f"results: {store.out_dir}")
+    return 0
+
+
+def _fresh_dir(base: Path, resume: bool) -> Path:
+    """The default run directory: ``base``, or ``base-2``, ``base-3`` ... if it holds results."""
+    if resume or not (base / "trials.jsonl").exists():
+        return base
+    k = 2
+    while (base.with_name(f"{base.name}-{k}") / "trials.jsonl").exists():
+        k += 1
+    return base.with_name(f"{base.name}-{k}")
+
+
+def _cmd_reproduce(args: argparse.Namespace) -> int:
+    from lfd_bench.harness.pipeline import resolve_seed, reproduce_suite
+    from lfd_bench.harness.suites import SUITES, get_suite
+
+    suites = list(SUITES) if args.suite == "all" else [args.suite]
+    for name in suites:
+        suite = get_suite(name)
+        seed = resolve_seed(suite, args.split, args.seed)
+        out = args.out / name if (args.out and len(suites) > 1) else args.out
+        if out is None:
+            out = _fresh_dir(Path("runs") / f"{name}-{args.split}-{seed}", args.resume)
+        json_path = args.json if len(suites) == 1 or args.json is None else args.json.with_name(
+            f"{args.json.stem}.{name}{args.json.suffix}")
+        summary = reproduce_suite(name, out, trials=args.trials, seed=seed, split=args.split,
+                                  workers=args.workers, resume=args.resume, json_path=json_path,
+                                  perception=args.perception)
+        print(f"\n{name}: paper vs simulation ({args.split} split, seed {seed})")
+        _print_table(summary, name)
+        print(f"results: {out}" + (f", summary also in {json_path}" if json_path else ""))
+    return 0
+
+
+def _cmd_check(args: argparse.Namespace) -> int:
+    from lfd_bench.harness.regression import run_check
+
+    return run_check(args.baseline, args.workers, args.out)
+
+
+COMMANDS = {"list": _cmd_list, "demo": _cmd_demo, "fit": _cmd_fit, "run": _cmd_run,
+            "reproduce": _cmd_reproduce, "check": _cmd_check}
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return COMMANDS[args.command](args)
+    except LfdBenchError as exc:
+        print(f"lfd-bench: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        out = getattr(args, "out", None)
+        where = f"; finished trials are in {out}, continue with --resume" if out else ""
+        print(f"lfd-bench: interrupted{where}", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

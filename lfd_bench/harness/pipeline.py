@@ -1,0 +1,144 @@
+"""The whole flow for a task or suite: demonstrate, learn, run trials, summarise.
+
+Demonstrations and skills are written into the run directory (``demos/``, ``skills/``) so a run
+can be inspected and resumed; a resumed run reuses them instead of demonstrating again.
+"""
+
+from __future__ import annotations
+
+import secrets
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from lfd_bench.demo.record import Demonstration, load_demonstration
+from lfd_bench.exceptions import InvalidArgumentError
+from lfd_bench.harness.results import TrialResult, json_safe, summarize
+from lfd_bench.harness.runner import run_trials
+from lfd_bench.harness.store import TrialStore
+from lfd_bench.harness.suites import SuiteSpec, get_suite
+from lfd_bench.harness.trial import TrialSpec, raw_step_rate, trial_seed
+from lfd_bench.learners.base import get_learner, load_skill, save_skill
+from lfd_bench.learners.taught_steps import teaching_metrics
+from lfd_bench.sim.scene import scene_for
+from lfd_bench.tasks import TaskSpec, get_task, registry
+from lfd_bench.versions import versions
+
+SPLITS = ("paper", "fresh")
+
+
+@dataclass(frozen=True)
+class Prepared:
+    """A task ready for trials: its demonstration and one skill per learner."""
+
+    task: TaskSpec
+    demo: Demonstration
+    skills: dict[str, dict[str, Any]]
+
+
+def _safe(task_id: str) -> str:
+    return task_id.replace("/", "__")
+
+
+def record_demo(task: TaskSpec, seed: int) -> Demonstration:
+    suite = get_suite(task.suite)
+    return suite.record(scene_for(task.id), seed)
+
+
+def prepare_task(task: TaskSpec, learners: list[str], demo_seed: int, out_dir: Path,
+                 skill_file: Path | None = None) -> Prepared:
+    """Demonstrate once (or reuse the run's demonstration) and fit each learner on it."""
+    demo_path = out_dir / "demos" / f"{_safe(task.id)}.npz"
+    if demo_path.is_file():
+        demo = load_demonstration(demo_path)
+    else:
+        demo = record_demo(task, demo_seed)
+        demo.save(demo_path)
+    skills = {}
+    for name in learners:
+        path = out_dir / "skills" / f"{_safe(task.id)}.{name}.json"
+        if skill_file is not None:
+            skill = load_skill(skill_file, name, task)
+            save_skill(skill, name, task, path)
+        elif path.is_file():
+            skill = load_skill(path, name, task)
+        else:
+            skill = get_learner(name).fit([demo], task)
+            save_skill(skill, name, task, path)
+        skills[name] = skill.to_dict()
+    return Prepared(task, demo, skills)
+
+
+def trial_specs(prepared: Prepared, trials: int, master_seed: int, perception: str | None,
+                position_noise: float = 0.0, yaw_noise: float = 0.0) -> list[TrialSpec]:
+    task = prepared.task
+    return [
+        TrialSpec(task.id, learner, skill, i, trial_seed(master_seed, i), perception or task.perception,
+                  position_noise, yaw_noise)
+        for learner, skill in prepared.skills.items()
+        for i in range(trials)
+    ]
+
+
+def _task_extras(prepared: Prepared, results: list[TrialResult]) -> dict[str, Any]:
+    """Task-level numbers for the summary: teaching metrics, raw stepping rate, overhead."""
+    rate = raw_step_rate(prepared.task.id)
+    return {"teaching": teaching_metrics(prepared.demo), "mj_step_rate": rate,
+            "demo_task_success": prepared.demo.meta.get("task_success")}
+
+
+def summary_rows(prepared: list[Prepared], results: list[TrialResult]) -> list[dict[str, Any]]:
+    paper = {p.task.id: p.task.paper for p in prepared}
+    rows = summarize(sorted(results, key=lambda r: (r.task, r.learner, r.trial)), paper)
+    extras = {p.task.id: _task_extras(p, results) for p in prepared}
+    for row in rows:
+        extra = extras[row["task"]]
+        row["metrics"].update(extra["teaching"])
+        row["mj_step_rate"] = extra["mj_step_rate"]
+        group = [r for r in results if r.task == row["task"] and r.learner == row["learner"]]
+        steps = float(np.mean([r.sim_steps for r in group]))
+        wall = float(np.mean([r.wall_s for r in group]))
+        row["harness_overhead"] = wall / (steps / extra["mj_step_rate"]) if steps else None
+        row["demo_task_success"] = extra["demo_task_success"]
+    return rows
+
+
+def make_summary(seed: int, split: str, rows: list[dict], results: list[TrialResult],
+                 suite: str | None = None) -> dict[str, Any]:
+    return json_safe({
+        "versions": versions(), "suite": suite, "seed": seed, "split": split, "results": rows,
+        "trials": [r.to_dict() for r in sorted(results, key=lambda r: (r.task, r.learner, r.trial))],
+    })
+
+
+def resolve_seed(suite: SuiteSpec, split: str, seed: int | None) -> int:
+    if split not in SPLITS:
+        raise InvalidArgumentError(f"unknown split {split!r}; valid: {', '.join(SPLITS)}")
+    if split == "paper":
+        if seed is not None and seed != suite.paper_seed:
+            raise InvalidArgumentError(
+                f"--split paper uses the frozen seed {suite.paper_seed}; use --split fresh with --seed"
+            )
+        return suite.paper_seed
+    return seed if seed is not None else secrets.randbits(32)
+
+
+def reproduce_suite(suite_name: str, out_dir: Path, *, trials: int | None, seed: int | None,
+                    split: str, workers: int, resume: bool, json_path: Path | None = None,
+                    perception: str | None = None, quiet: bool = False) -> dict[str, Any]:
+    """Rerun a paper's experiments: every task, every learner of its comparison."""
+    suite = get_suite(suite_name)
+    master = resolve_seed(suite, split, seed)
+    tasks = [get_task(t) for t in registry().ids(suite_name)]
+    config = {"suite": suite_name, "tasks": [t.id for t in tasks], "learners": list(suite.learners),
+              "seed": master, "split": split, "perception": perception, "trials": trials}
+    store = TrialStore(out_dir, config, resume)
+    prepared = [prepare_task(t, list(suite.learners), master, out_dir) for t in tasks]
+    specs = [s for p in prepared for s in trial_specs(p, trials or p.task.trials_paper, master, perception)]
+    results = run_trials(specs, store, workers, desc=f"{suite_name} ({split}, seed {master})", quiet=quiet)
+    rows = summary_rows(prepared, results)
+    summary = make_summary(master, split, rows, results, suite_name)
+    store.write_summary(summary, json_path)
+    return summary
