@@ -59,6 +59,9 @@ class ObjectSpec:
     """For particle objects: how many particles."""
     demo_offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
     """Offset from ``pos`` (x, y, yaw) used when the demonstrator sets the scene up."""
+    drag: float = 0.0
+    """Linear damping (N s/m) on the free joint: the viscous loss of a particle standing in for
+    a drop of water (without it, frictionless drops slide out of a tilted bottle as a jet)."""
 
     @property
     def is_particles(self) -> bool:
@@ -128,7 +131,7 @@ def _parse_object(table: dict[str, Any], where: str) -> ObjectSpec:
         marker = MarkerSpec(int(_require(m, "id", int, where)), float(_require(m, "size", float, where)))
     known = {
         "name", "asset", "pos", "range_x", "range_y", "yaw", "radius", "yaw_symmetry", "marker",
-        "fill", "count", "demo_offset",
+        "fill", "count", "demo_offset", "drag",
     }
     unknown = set(table) - known
     if unknown:
@@ -147,6 +150,7 @@ def _parse_object(table: dict[str, Any], where: str) -> ObjectSpec:
         fill=table.get("fill"),
         count=int(table.get("count", 1)),
         demo_offset=(float(demo_offset[0]), float(demo_offset[1]), float(demo_offset[2])),
+        drag=float(table.get("drag", 0.0)),
     )
 
 

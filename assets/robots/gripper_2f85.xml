@@ -10,7 +10,8 @@
   40 N per pad, inside the real 20-235 N range and >> m*g/(2*mu) for every object we lift.
   gravcomp on every body: the UR controller compensates the tool's weight (its payload setting).
   Pads: two boxes per finger (more contact points), friction 1.0, priority 1 so the pad's
-  friction and solref win over the object's (Menagerie 2F-85 README).
+  friction and solref win over the object's (Menagerie 2F-85 README), condim 4: torsional friction
+  (0.02 m) keeps a tilted bottle from pivoting between the pads while it pours.
 -->
 <mujoco model="gripper_2f85">
   <compiler angle="radian" autolimits="true"/>
@@ -23,7 +24,7 @@
         <geom contype="0" conaffinity="0" group="2" mass="0" rgba="0.15 0.15 0.15 1"/>
       </default>
       <default class="pad">
-        <geom type="box" size="0.004 0.011 0.009375" friction="1.0 0.02 0.001" priority="1"
+        <geom type="box" size="0.004 0.011 0.009375" friction="1.0 0.02 0.001" priority="1" condim="4"
               solref="0.004 1" solimp="0.95 0.99 0.001" rgba="0.45 0.45 0.45 1" group="3"/>
       </default>
       <site size="0.005" group="4" rgba="0 1 0 1"/>

@@ -50,7 +50,10 @@ def _attach_object(arena: mjcf.RootElement, obj: ObjectSpec, index: int) -> None
         add_marker(model.find("body", "body"), obj.marker.id, obj.marker.size, pos=site.pos,
                    quat=site.quat if site.quat is not None else (1, 0, 0, 0))
     frame = arena.worldbody.attach(model)
-    frame.add("freejoint")
+    if obj.drag:
+        frame.add("joint", type="free", damping=obj.drag)
+    else:
+        frame.add("freejoint")
 
 
 def _add_hand(arena: mjcf.RootElement) -> None:
