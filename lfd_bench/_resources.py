@@ -15,7 +15,7 @@ _SOURCES = {"baselines": Path("benchmarks") / "baselines"}
 
 @cache
 def data_dir(name: str) -> Path:
-    """Return the directory holding shipped data ``name`` (assets, tasks, scripted_demos, baselines)."""
+    """The directory of shipped data ``name``: assets, tasks, scripted_demos or baselines."""
     packaged = _PACKAGE / "_data" / name
     if packaged.is_dir():
         return packaged

@@ -29,7 +29,9 @@ def _positive(kind: str):
         try:
             value = int(text)
         except ValueError:
-            raise argparse.ArgumentTypeError(f"{kind} must be a whole number, got {text!r}") from None
+            raise argparse.ArgumentTypeError(
+                f"{kind} must be a whole number, got {text!r}"
+            ) from None
         if value < 1:
             raise argparse.ArgumentTypeError(f"{kind} must be at least 1, got {value}")
         return value
@@ -41,7 +43,9 @@ def _seed(text: str) -> int:
     try:
         value = int(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"seed must be a non-negative integer, got {text!r}") from None
+        raise argparse.ArgumentTypeError(
+            f"seed must be a non-negative integer, got {text!r}"
+        ) from None
     if value < 0:
         raise argparse.ArgumentTypeError(f"seed must be a non-negative integer, got {value}")
     return value
@@ -55,9 +59,13 @@ class _Parser(argparse.ArgumentParser):
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = _Parser(prog="lfd-bench", description="Rebuilt Learning-from-Demonstration experiments in "
-                "MuJoCo: scripted demonstrators, learners, randomised trials, paper-vs-simulation tables.",
-                epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = _Parser(
+        prog="lfd-bench",
+        description="Rebuilt Learning-from-Demonstration experiments in "
+        "MuJoCo: scripted demonstrators, learners, randomised trials, paper-vs-simulation tables.",
+        epilog=EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     s = sub.add_parser("list", help="suites, tasks (versioned ids) and learners")
@@ -65,7 +73,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     s = sub.add_parser("demo", help="record one scripted demonstration to a .npz file")
     s.add_argument("task", help="task id, e.g. kinesthetic/pick-place-block-v1")
-    s.add_argument("--seed", type=_seed, default=0, help="demonstrator seed (speed, tremor, pauses)")
+    s.add_argument(
+        "--seed", type=_seed, default=0, help="demonstrator seed (speed, tremor, pauses)"
+    )
     s.add_argument("--out", type=Path, required=True, help="output .npz file")
 
     s = sub.add_parser("fit", help="learn a skill from demonstration files")
@@ -78,22 +88,36 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--learner", required=True, help="learner name")
     s.add_argument("--skill", type=Path, help="skill .json (default: demonstrate and fit now)")
     s.add_argument("--trials", type=_positive("--trials"), default=10)
-    s.add_argument("--seed", type=_seed, default=0, help="master seed; trial i is the same for any learner")
+    s.add_argument(
+        "--seed", type=_seed, default=0, help="master seed; trial i is the same for any learner"
+    )
     s.add_argument("--workers", type=_positive("--workers"), default=1, help="processes")
-    s.add_argument("--out", type=Path, required=True, help="run directory (trials.jsonl, summary.json)")
+    s.add_argument(
+        "--out", type=Path, required=True, help="run directory (trials.jsonl, summary.json)"
+    )
     s.add_argument("--json", type=Path, help="also write the summary here")
     s.add_argument("--resume", action="store_true", help="continue a run in --out")
-    s.add_argument("--perception", choices=("vision", "oracle"), help="default: the task's (vision)")
+    s.add_argument(
+        "--perception", choices=("vision", "oracle"), help="default: the task's (vision)"
+    )
     s.add_argument("--position-noise", type=float, default=0.0, help="oracle noise std (m)")
     s.add_argument("--video", type=Path, help="write an .mp4 of trial 0")
-    s.add_argument("--plots", type=Path, help="write demonstrated-vs-generated trajectory PNGs here")
+    s.add_argument(
+        "--plots", type=Path, help="write demonstrated-vs-generated trajectory PNGs here"
+    )
 
     s = sub.add_parser("reproduce", help="a paper's table: all its tasks and learners")
     s.add_argument("suite", help="suite name or 'all'")
-    s.add_argument("--trials", type=_positive("--trials"), help="trials per task (default: the paper's)")
+    s.add_argument(
+        "--trials", type=_positive("--trials"), help="trials per task (default: the paper's)"
+    )
     s.add_argument("--seed", type=_seed, help="master seed (only with --split fresh)")
-    s.add_argument("--split", choices=("paper", "fresh"), default="paper",
-                   help="paper: the frozen seed behind the baselines; fresh: a new seed")
+    s.add_argument(
+        "--split",
+        choices=("paper", "fresh"),
+        default="paper",
+        help="paper: the frozen seed behind the baselines; fresh: a new seed",
+    )
     s.add_argument("--workers", type=_positive("--workers"), default=2)
     s.add_argument("--out", type=Path, help="run directory (default runs/<suite>-<split>-<seed>)")
     s.add_argument("--json", type=Path, help="also write the summary here")
@@ -104,6 +128,12 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--baseline", type=Path, help="directory of <suite>.json baselines")
     s.add_argument("--workers", type=_positive("--workers"), default=2)
     s.add_argument("--out", type=Path, help="run directory (default: a temporary one)")
+    s.add_argument(
+        "--update",
+        metavar="SUITE",
+        help="instead: rerun SUITE's paper split and write "
+        "its baseline into --baseline (default benchmarks/baselines)",
+    )
     return p
 
 
@@ -113,8 +143,11 @@ def _cmd_list(args: argparse.Namespace) -> int:
     from lfd_bench.tasks import registry
 
     reg = registry()
-    data = {"suites": {s: reg.ids(s) for s in reg.suites()}, "learners": learner_names(),
-            "suite_learners": {n: list(s.learners) for n, s in SUITES.items()}}
+    data = {
+        "suites": {s: reg.ids(s) for s in reg.suites()},
+        "learners": learner_names(),
+        "suite_learners": {n: list(s.learners) for n, s in SUITES.items()},
+    }
     if args.json:
         print(json.dumps(data, indent=2))
         return 0
@@ -134,8 +167,11 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     demo = record_demo(get_task(args.task), args.seed)
     demo.save(args.out)
     m = teaching_metrics(demo)
-    print(f"{args.out}: {demo.task} seed {demo.seed}, {demo.duration:.1f} s, "
-          f"{int(m['interactions'])} button presses, task done by the demonstrator: {demo.meta.get('task_success')}")
+    print(
+        f"{args.out}: {demo.task} seed {demo.seed}, {demo.duration:.1f} s, "
+        f"{int(m['interactions'])} button presses, "
+        f"task done by the demonstrator: {demo.meta.get('task_success')}"
+    )
     return 0
 
 
@@ -166,8 +202,10 @@ def _print_table(summary: dict[str, Any], suite: str) -> None:
         print("\n" + failures)
     for row in summary["results"]:
         if row.get("harness_overhead"):
-            print(f"{row['task']} / {row['learner']}: raw mj_step {row['mj_step_rate']:.0f} steps/s, "
-                  f"trial wall time = {row['harness_overhead']:.2f} x raw stepping")
+            print(
+                f"{row['task']} / {row['learner']}: raw mj_step {row['mj_step_rate']:.0f} steps/s, "
+                f"trial wall time = {row['harness_overhead']:.2f} x raw stepping"
+            )
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
@@ -180,13 +218,20 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
     task = get_task(args.task)
     get_learner(args.learner)
-    config = {"task": task.id, "learner": args.learner, "seed": args.seed, "perception": args.perception,
-              "skill": str(args.skill) if args.skill else None}
+    config = {
+        "task": task.id,
+        "learner": args.learner,
+        "seed": args.seed,
+        "perception": args.perception,
+        "skill": str(args.skill) if args.skill else None,
+    }
     store = TrialStore(args.out, config, args.resume)
     prepared = prepare_task(task, [args.learner], args.seed, args.out, args.skill)
     specs = trial_specs(prepared, args.trials, args.seed, args.perception, args.position_noise)
     results = run_trials(specs, store, args.workers, desc=f"{task.id} / {args.learner}")
-    summary = make_summary(args.seed, "custom", summary_rows([prepared], results), results, task.suite)
+    summary = make_summary(
+        args.seed, "custom", summary_rows([prepared], results), results, task.suite
+    )
     store.write_summary(summary, args.json)
     _print_table(summary, task.suite)
     if args.video:
@@ -209,7 +254,7 @@ def _fresh_dir(base: Path, resume: bool) -> Path:
 
 
 def _cmd_reproduce(args: argparse.Namespace) -> int:
-    from lfd_bench.harness.pipeline import resolve_seed, reproduce_suite
+    from lfd_bench.harness.pipeline import reproduce_suite, resolve_seed
     from lfd_bench.harness.suites import SUITES, get_suite
 
     suites = list(SUITES) if args.suite == "all" else [args.suite]
@@ -219,11 +264,22 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
         out = args.out / name if (args.out and len(suites) > 1) else args.out
         if out is None:
             out = _fresh_dir(Path("runs") / f"{name}-{args.split}-{seed}", args.resume)
-        json_path = args.json if len(suites) == 1 or args.json is None else args.json.with_name(
-            f"{args.json.stem}.{name}{args.json.suffix}")
-        summary = reproduce_suite(name, out, trials=args.trials, seed=seed, split=args.split,
-                                  workers=args.workers, resume=args.resume, json_path=json_path,
-                                  perception=args.perception)
+        json_path = (
+            args.json
+            if len(suites) == 1 or args.json is None
+            else args.json.with_name(f"{args.json.stem}.{name}{args.json.suffix}")
+        )
+        summary = reproduce_suite(
+            name,
+            out,
+            trials=args.trials,
+            seed=seed,
+            split=args.split,
+            workers=args.workers,
+            resume=args.resume,
+            json_path=json_path,
+            perception=args.perception,
+        )
         print(f"\n{name}: paper vs simulation ({args.split} split, seed {seed})")
         _print_table(summary, name)
         print(f"results: {out}" + (f", summary also in {json_path}" if json_path else ""))
@@ -231,13 +287,25 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
 
 
 def _cmd_check(args: argparse.Namespace) -> int:
-    from lfd_bench.harness.regression import run_check
+    from lfd_bench.harness.regression import run_check, update_baseline
 
+    if args.update:
+        path = update_baseline(
+            args.update, args.baseline or Path("benchmarks/baselines"), args.workers
+        )
+        print(f"wrote {path}")
+        return 0
     return run_check(args.baseline, args.workers, args.out)
 
 
-COMMANDS = {"list": _cmd_list, "demo": _cmd_demo, "fit": _cmd_fit, "run": _cmd_run,
-            "reproduce": _cmd_reproduce, "check": _cmd_check}
+COMMANDS = {
+    "list": _cmd_list,
+    "demo": _cmd_demo,
+    "fit": _cmd_fit,
+    "run": _cmd_run,
+    "reproduce": _cmd_reproduce,
+    "check": _cmd_check,
+}
 
 
 def main(argv: list[str] | None = None) -> int:

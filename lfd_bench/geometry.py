@@ -92,4 +92,7 @@ def object_frames(pose: Pose, yaw_symmetry: int) -> list[Pose]:
     """
     if yaw_symmetry == 0:
         return [Pose(pose.pos, np.array([1.0, 0.0, 0.0, 0.0]))]
-    return [pose @ Pose(np.zeros(3), yaw_quat(2 * np.pi * k / yaw_symmetry)) for k in range(yaw_symmetry)]
+    return [
+        pose @ Pose(np.zeros(3), yaw_quat(2 * np.pi * k / yaw_symmetry))
+        for k in range(yaw_symmetry)
+    ]

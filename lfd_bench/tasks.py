@@ -111,7 +111,11 @@ def _require(table: dict[str, Any], key: str, kind: type | tuple[type, ...], whe
 
 
 def _pair(value: Any, where: str, key: str) -> tuple[float, float]:
-    if not (isinstance(value, list) and len(value) == 2 and all(isinstance(v, int | float) for v in value)):
+    if not (
+        isinstance(value, list)
+        and len(value) == 2
+        and all(isinstance(v, int | float) for v in value)
+    ):
         raise InvalidTaskFileError(f"{where}: {key!r} must be a [low, high] pair of numbers")
     low, high = float(value[0]), float(value[1])
     if low > high:
@@ -128,14 +132,29 @@ def _parse_object(table: dict[str, Any], where: str) -> ObjectSpec:
     marker = None
     if "marker" in table:
         m = table["marker"]
-        marker = MarkerSpec(int(_require(m, "id", int, where)), float(_require(m, "size", float, where)))
+        marker = MarkerSpec(
+            int(_require(m, "id", int, where)), float(_require(m, "size", float, where))
+        )
     known = {
-        "name", "asset", "pos", "range_x", "range_y", "yaw", "radius", "yaw_symmetry", "marker",
-        "fill", "count", "demo_offset", "drag",
+        "name",
+        "asset",
+        "pos",
+        "range_x",
+        "range_y",
+        "yaw",
+        "radius",
+        "yaw_symmetry",
+        "marker",
+        "fill",
+        "count",
+        "demo_offset",
+        "drag",
     }
     unknown = set(table) - known
     if unknown:
-        raise InvalidTaskFileError(f"{where}: unknown fields {sorted(unknown)}; valid: {sorted(known)}")
+        raise InvalidTaskFileError(
+            f"{where}: unknown fields {sorted(unknown)}; valid: {sorted(known)}"
+        )
     demo_offset = table.get("demo_offset", [0.0, 0.0, 0.0])
     return ObjectSpec(
         name=name,

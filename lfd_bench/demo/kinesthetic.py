@@ -64,7 +64,9 @@ class KinestheticHuman:
     def _target(self, via: ViaPoint, step_start: Pose) -> Pose:
         local = Pose(np.asarray(via.pos, dtype=float), _euler_quat(via.euler_deg))
         if via.frame == "start":
-            target = Pose(step_start.pos + local.pos, (Pose(np.zeros(3), step_start.quat) @ local).quat)
+            target = Pose(
+                step_start.pos + local.pos, (Pose(np.zeros(3), step_start.quat) @ local).quat
+            )
         else:
             target = self._in_object_frame(via.frame, local)
         if not via.exact:
@@ -117,9 +119,16 @@ class KinestheticHuman:
                 getattr(session, step.kind)(step.subskill)
         ok, failure, metrics = evaluate_success(self.scene)
         return session.finish(
-            self.scene.task.id, DEMONSTRATOR, self.script.version, seed,
-            meta={"speed": self.speed, "task_success": ok, "task_failure": failure,
-                  "success_metrics": metrics},
+            self.scene.task.id,
+            DEMONSTRATOR,
+            self.script.version,
+            seed,
+            meta={
+                "speed": self.speed,
+                "task_success": ok,
+                "task_failure": failure,
+                "success_metrics": metrics,
+            },
         )
 
 

@@ -62,7 +62,8 @@ class Demonstration:
             return self.streams[name]
         except KeyError:
             raise InvalidDemoFileError(
-                f"demonstration of {self.task} has no stream {name!r}; it has {sorted(self.streams)}"
+                f"demonstration of {self.task} has no stream {name!r}; "
+                f"it has {sorted(self.streams)}"
             ) from None
 
     def events_of(self, *kinds: str) -> list[Event]:
@@ -113,13 +114,23 @@ def _read_header(path: Path, files: Any) -> dict[str, Any]:
         header = json.loads(str(raw))
     except json.JSONDecodeError as exc:
         raise _fail(path, f"header is not JSON ({exc.msg})") from None
-    required = ("format", "task", "demonstrator", "demonstrator_version", "seed", "modality", "events",
-                "streams")
+    required = (
+        "format",
+        "task",
+        "demonstrator",
+        "demonstrator_version",
+        "seed",
+        "modality",
+        "events",
+        "streams",
+    )
     missing = [k for k in required if k not in header]
     if missing:
         raise _fail(path, f"header misses {missing}")
     if header["format"] != FORMAT_VERSION:
-        raise _fail(path, f"format version {header['format']} (this lfd-bench reads {FORMAT_VERSION})")
+        raise _fail(
+            path, f"format version {header['format']} (this lfd-bench reads {FORMAT_VERSION})"
+        )
     return header
 
 
@@ -156,7 +167,11 @@ def load_demonstration(path: str | Path) -> Demonstration:
         raise _fail(path, f"cannot read it ({type(exc).__name__}: {exc})") from None
     try:
         events = tuple(
-            Event(float(e["t"]), str(e["kind"]), {k: v for k, v in e.items() if k not in ("t", "kind")})
+            Event(
+                float(e["t"]),
+                str(e["kind"]),
+                {k: v for k, v in e.items() if k not in ("t", "kind")},
+            )
             for e in header["events"]
         )
     except (TypeError, KeyError, ValueError) as exc:

@@ -28,9 +28,9 @@ class ViaPoint:
     """A pose the human's hand pulls the TCP to, expressed in a reference frame.
 
     ``frame`` is an object name (its frame, with yaw snapped to the object's symmetry nearest the
-    current gripper heading), ``"world"``, or ``"start"``: offsets in world axes from the TCP position
-    where the step began, with the Euler turn applied in the tool frame ("lift 15 cm", "tilt the
-    wrist").
+    current gripper heading), ``"world"``, or ``"start"``: offsets in world axes from the TCP
+    position where the step began, with the Euler turn applied in the tool frame ("lift 15 cm",
+    "tilt the wrist").
     """
 
     frame: str
@@ -77,7 +77,11 @@ class DemoScript:
 
 
 def _triple(value: Any, where: str) -> tuple[float, float, float]:
-    if not (isinstance(value, list) and len(value) == 3 and all(isinstance(v, int | float) for v in value)):
+    if not (
+        isinstance(value, list)
+        and len(value) == 3
+        and all(isinstance(v, int | float) for v in value)
+    ):
         raise InvalidTaskFileError(f"{where}: expected [a, b, c] numbers, got {value!r}")
     return float(value[0]), float(value[1]), float(value[2])
 
@@ -99,7 +103,9 @@ def _via(raw: dict[str, Any], where: str) -> ViaPoint:
 def _step(raw: dict[str, Any], where: str) -> ScriptStep:
     kind = raw.get("kind", "motion")
     if kind not in STEP_KINDS:
-        raise InvalidTaskFileError(f"{where}: unknown step kind {kind!r}; valid: {', '.join(STEP_KINDS)}")
+        raise InvalidTaskFileError(
+            f"{where}: unknown step kind {kind!r}; valid: {', '.join(STEP_KINDS)}"
+        )
     if "subskill" not in raw:
         raise InvalidTaskFileError(f"{where}: step misses 'subskill'")
     via = tuple(_via(v, where) for v in raw.get("via", []))
@@ -118,7 +124,9 @@ def load_script(path: Path) -> DemoScript:
         raise InvalidTaskFileError(f"{where}: malformed TOML ({exc})") from None
     try:
         var = raw.get("variability", {})
-        variability = Variability(**{k: tuple(v) if isinstance(v, list) else v for k, v in var.items()})
+        variability = Variability(
+            **{k: tuple(v) if isinstance(v, list) else v for k, v in var.items()}
+        )
         return DemoScript(
             task=str(raw["task"]),
             demonstrator=str(raw["demonstrator"]),

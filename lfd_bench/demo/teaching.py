@@ -61,7 +61,9 @@ class TeachingSession:
         self._recording: str | None = None
         self._rec = _Recorder(1.0 / rate_hz, [])
         m, d = scene.model, scene.data
-        self._kv_over_kp = -m.actuator_biasprm[scene.arm_act, 2] / m.actuator_gainprm[scene.arm_act, 0]
+        self._kv_over_kp = (
+            -m.actuator_biasprm[scene.arm_act, 2] / m.actuator_gainprm[scene.arm_act, 0]
+        )
         self._hand_to_base()
         d.eq_active[scene.hand_weld] = 1
         self._objects = [o.name for o in scene.task.rigid_objects]
@@ -90,7 +92,9 @@ class TeachingSession:
         s, m, d = self.scene, self.scene.model, self.scene.data
         # Free-drive: the servo set-point follows the arm, so the servo only adds residual damping.
         qd = d.qvel[s.arm_dof]
-        d.ctrl[s.arm_act] = d.qpos[s.arm_qpos] + (1 - FREE_DRIVE_RESIDUAL_DAMPING) * self._kv_over_kp * qd
+        d.ctrl[s.arm_act] = (
+            d.qpos[s.arm_qpos] + (1 - FREE_DRIVE_RESIDUAL_DAMPING) * self._kv_over_kp * qd
+        )
         mujoco.mj_step(m, d)
         self._rec.maybe_sample(d.time, self._sample)
 
@@ -138,12 +142,18 @@ class TeachingSession:
         self.scene.data.ctrl[self.scene.gripper_act] = ctrl
         self.wait(GRIPPER_MOTION_S)
 
-    def finish(self, task_id: str, demonstrator: str, version: int, seed: int,
-               meta: dict | None = None) -> Demonstration:
+    def finish(
+        self, task_id: str, demonstrator: str, version: int, seed: int, meta: dict | None = None
+    ) -> Demonstration:
         """Stop free-drive and return the recording."""
         self.scene.data.eq_active[self.scene.hand_weld] = 0
         return Demonstration(
-            task=task_id, demonstrator=demonstrator, demonstrator_version=version, seed=seed,
-            modality="kinesthetic", streams=self._rec.streams(), events=tuple(self._events),
+            task=task_id,
+            demonstrator=demonstrator,
+            demonstrator_version=version,
+            seed=seed,
+            modality="kinesthetic",
+            streams=self._rec.streams(),
+            events=tuple(self._events),
             meta=dict(meta or {}),
         )

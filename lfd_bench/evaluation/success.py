@@ -45,7 +45,9 @@ def gripper_clearance(scene: Scene, obj: str) -> float:
     m, d = scene.model, scene.data
     obj_body = m.body(f"{obj}/body").id
     obj_geoms = [g for g in range(m.ngeom) if m.geom_bodyid[g] == obj_body and m.geom_contype[g]]
-    grip_geoms = [g for g in range(m.ngeom) if m.geom_bodyid[g] in scene.gripper_bodies and m.geom_contype[g]]
+    grip_geoms = [
+        g for g in range(m.ngeom) if m.geom_bodyid[g] in scene.gripper_bodies and m.geom_contype[g]
+    ]
     best = np.inf
     fromto = np.zeros(6)
     for a in grip_geoms:
@@ -88,8 +90,13 @@ def object_in_container_released(
 
 @predicate
 def poured_and_returned(
-    scene: Scene, particles: str, target: str, source: str, min_fraction: float,
-    max_tilt_deg: float, clearance: float,
+    scene: Scene,
+    particles: str,
+    target: str,
+    source: str,
+    min_fraction: float,
+    max_tilt_deg: float,
+    clearance: float,
 ) -> Outcome:
     """Pouring: enough particles in the target; the source upright on the table and released."""
     names = scene.particle_names(particles)

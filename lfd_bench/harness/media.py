@@ -79,7 +79,12 @@ def write_plots(prepared: Prepared, spec: TrialSpec, out_dir: Path) -> list[Path
         offset = td[-1] + 0.5
     result, trace = run_trial(spec, keep_trace=True)
     if trace is not None and trace.tcp:
-        ax3.plot(*np.asarray(trace.tcp).T, color="0.6", lw=0.8, label=f"trial 0 ({spec.learner}, executed)")
+        ax3.plot(
+            *np.asarray(trace.tcp).T,
+            color="0.6",
+            lw=0.8,
+            label=f"trial 0 ({spec.learner}, executed)",
+        )
     axes[0].legend(loc="upper right")
     axes[-1].set_xlabel("time within the taught sub-skills (s)")
     fig6.suptitle(f"{task.title}: demonstrated vs DMP-generated TCP (cf. paper Fig. 6)")

@@ -47,8 +47,13 @@ def record_demo(task: TaskSpec, seed: int) -> Demonstration:
     return suite.record(scene_for(task.id), seed)
 
 
-def prepare_task(task: TaskSpec, learners: list[str], demo_seed: int, out_dir: Path,
-                 skill_file: Path | None = None) -> Prepared:
+def prepare_task(
+    task: TaskSpec,
+    learners: list[str],
+    demo_seed: int,
+    out_dir: Path,
+    skill_file: Path | None = None,
+) -> Prepared:
     """Demonstrate once (or reuse the run's demonstration) and fit each learner on it."""
     demo_path = out_dir / "demos" / f"{_safe(task.id)}.npz"
     if demo_path.is_file():
@@ -71,12 +76,26 @@ def prepare_task(task: TaskSpec, learners: list[str], demo_seed: int, out_dir: P
     return Prepared(task, demo, skills)
 
 
-def trial_specs(prepared: Prepared, trials: int, master_seed: int, perception: str | None,
-                position_noise: float = 0.0, yaw_noise: float = 0.0) -> list[TrialSpec]:
+def trial_specs(
+    prepared: Prepared,
+    trials: int,
+    master_seed: int,
+    perception: str | None,
+    position_noise: float = 0.0,
+    yaw_noise: float = 0.0,
+) -> list[TrialSpec]:
     task = prepared.task
     return [
-        TrialSpec(task.id, learner, skill, i, trial_seed(master_seed, i), perception or task.perception,
-                  position_noise, yaw_noise)
+        TrialSpec(
+            task.id,
+            learner,
+            skill,
+            i,
+            trial_seed(master_seed, i),
+            perception or task.perception,
+            position_noise,
+            yaw_noise,
+        )
         for learner, skill in prepared.skills.items()
         for i in range(trials)
     ]
@@ -85,8 +104,11 @@ def trial_specs(prepared: Prepared, trials: int, master_seed: int, perception: s
 def _task_extras(prepared: Prepared, results: list[TrialResult]) -> dict[str, Any]:
     """Task-level numbers for the summary: teaching metrics, raw stepping rate, overhead."""
     rate = raw_step_rate(prepared.task.id)
-    return {"teaching": teaching_metrics(prepared.demo), "mj_step_rate": rate,
-            "demo_task_success": prepared.demo.meta.get("task_success")}
+    return {
+        "teaching": teaching_metrics(prepared.demo),
+        "mj_step_rate": rate,
+        "demo_task_success": prepared.demo.meta.get("task_success"),
+    }
 
 
 def summary_rows(prepared: list[Prepared], results: list[TrialResult]) -> list[dict[str, Any]]:
@@ -105,12 +127,21 @@ def summary_rows(prepared: list[Prepared], results: list[TrialResult]) -> list[d
     return rows
 
 
-def make_summary(seed: int, split: str, rows: list[dict], results: list[TrialResult],
-                 suite: str | None = None) -> dict[str, Any]:
-    return json_safe({
-        "versions": versions(), "suite": suite, "seed": seed, "split": split, "results": rows,
-        "trials": [r.to_dict() for r in sorted(results, key=lambda r: (r.task, r.learner, r.trial))],
-    })
+def make_summary(
+    seed: int, split: str, rows: list[dict], results: list[TrialResult], suite: str | None = None
+) -> dict[str, Any]:
+    return json_safe(
+        {
+            "versions": versions(),
+            "suite": suite,
+            "seed": seed,
+            "split": split,
+            "results": rows,
+            "trials": [
+                r.to_dict() for r in sorted(results, key=lambda r: (r.task, r.learner, r.trial))
+            ],
+        }
+    )
 
 
 def resolve_seed(suite: SuiteSpec, split: str, seed: int | None) -> int:
@@ -119,25 +150,49 @@ def resolve_seed(suite: SuiteSpec, split: str, seed: int | None) -> int:
     if split == "paper":
         if seed is not None and seed != suite.paper_seed:
             raise InvalidArgumentError(
-                f"--split paper uses the frozen seed {suite.paper_seed}; use --split fresh with --seed"
+                f"--split paper uses the frozen seed {suite.paper_seed}; "
+                "use --split fresh with --seed"
             )
         return suite.paper_seed
     return seed if seed is not None else secrets.randbits(32)
 
 
-def reproduce_suite(suite_name: str, out_dir: Path, *, trials: int | None, seed: int | None,
-                    split: str, workers: int, resume: bool, json_path: Path | None = None,
-                    perception: str | None = None, quiet: bool = False) -> dict[str, Any]:
+def reproduce_suite(
+    suite_name: str,
+    out_dir: Path,
+    *,
+    trials: int | None,
+    seed: int | None,
+    split: str,
+    workers: int,
+    resume: bool,
+    json_path: Path | None = None,
+    perception: str | None = None,
+    quiet: bool = False,
+) -> dict[str, Any]:
     """Rerun a paper's experiments: every task, every learner of its comparison."""
     suite = get_suite(suite_name)
     master = resolve_seed(suite, split, seed)
     tasks = [get_task(t) for t in registry().ids(suite_name)]
-    config = {"suite": suite_name, "tasks": [t.id for t in tasks], "learners": list(suite.learners),
-              "seed": master, "split": split, "perception": perception, "trials": trials}
+    config = {
+        "suite": suite_name,
+        "tasks": [t.id for t in tasks],
+        "learners": list(suite.learners),
+        "seed": master,
+        "split": split,
+        "perception": perception,
+        "trials": trials,
+    }
     store = TrialStore(out_dir, config, resume)
     prepared = [prepare_task(t, list(suite.learners), master, out_dir) for t in tasks]
-    specs = [s for p in prepared for s in trial_specs(p, trials or p.task.trials_paper, master, perception)]
-    results = run_trials(specs, store, workers, desc=f"{suite_name} ({split}, seed {master})", quiet=quiet)
+    specs = [
+        s
+        for p in prepared
+        for s in trial_specs(p, trials or p.task.trials_paper, master, perception)
+    ]
+    results = run_trials(
+        specs, store, workers, desc=f"{suite_name} ({split}, seed {master})", quiet=quiet
+    )
     rows = summary_rows(prepared, results)
     summary = make_summary(master, split, rows, results, suite_name)
     store.write_summary(summary, json_path)

@@ -12,8 +12,10 @@ from pathlib import Path
 
 from lfd_bench._resources import data_dir
 from lfd_bench.exceptions import InvalidArgumentError
-from lfd_bench.harness.check import compare_with_baseline, load_baseline
+from lfd_bench.harness.check import baseline_from_rows, compare_with_baseline, load_baseline
 from lfd_bench.harness.pipeline import reproduce_suite
+from lfd_bench.harness.store import atomic_write_json
+from lfd_bench.harness.suites import get_suite
 
 
 def baseline_files(directory: Path | None) -> list[Path]:
@@ -32,14 +34,41 @@ def run_check(directory: Path | None, workers: int, out: Path | None = None) -> 
     for path in baseline_files(directory):
         baseline = load_baseline(path)
         if baseline["split"] != "paper":
-            raise InvalidArgumentError(f"baseline {path}: split {baseline['split']!r}, check runs 'paper'")
+            raise InvalidArgumentError(
+                f"baseline {path}: split {baseline['split']!r}, check runs 'paper'"
+            )
         trials = max(e["trials"] for e in baseline["results"])
         with tempfile.TemporaryDirectory(prefix="lfd-bench-check-") as tmp:
             run_dir = (out / baseline["suite"]) if out else Path(tmp)
-            summary = reproduce_suite(baseline["suite"], run_dir, trials=trials, seed=baseline["seed"],
-                                      split="paper", workers=workers, resume=out is not None)
+            summary = reproduce_suite(
+                baseline["suite"],
+                run_dir,
+                trials=trials,
+                seed=baseline["seed"],
+                split="paper",
+                workers=workers,
+                resume=out is not None,
+            )
         report = compare_with_baseline(summary["results"], baseline)
         print(f"{baseline['suite']} against {path}:")
         print(report)
         ok = ok and report.ok
     return 0 if ok else 1
+
+
+def update_baseline(suite: str, directory: Path, workers: int) -> Path:
+    """Rerun a suite's paper split and write its baseline (a maintainer's deliberate act)."""
+    spec = get_suite(suite)
+    with tempfile.TemporaryDirectory(prefix="lfd-bench-baseline-") as tmp:
+        summary = reproduce_suite(
+            suite,
+            Path(tmp),
+            trials=None,
+            seed=spec.paper_seed,
+            split="paper",
+            workers=workers,
+            resume=False,
+        )
+    path = Path(directory) / f"{suite}.json"
+    atomic_write_json(path, baseline_from_rows(suite, "paper", spec.paper_seed, summary["results"]))
+    return path

@@ -26,10 +26,17 @@ def _safe_worker(spec: TrialSpec) -> TrialResult:
         return run_trial_worker(spec)
     except Exception as exc:  # noqa: BLE001 - a bug in one trial must not lose the others
         last = traceback.extract_tb(exc.__traceback__)[-1]
+        where = f"{last.filename.rsplit('/', 1)[-1]}:{last.lineno}"
         return TrialResult(
-            task=spec.task, learner=spec.learner, trial=spec.trial, seed=spec.seed, success=False,
-            failure=f"internal error: {type(exc).__name__}: {exc} ({last.filename.rsplit('/', 1)[-1]}:{last.lineno})",
-            metrics={}, sim_steps=0, wall_s=0.0,
+            task=spec.task,
+            learner=spec.learner,
+            trial=spec.trial,
+            seed=spec.seed,
+            success=False,
+            failure=f"internal error: {type(exc).__name__}: {exc} ({where})",
+            metrics={},
+            sim_steps=0,
+            wall_s=0.0,
         )
 
 
@@ -38,15 +45,26 @@ def _postfix(bar: tqdm, done: list[TrialResult]) -> None:
         bar.set_postfix_str(f"success {sum(r.success for r in done)}/{len(done)}")
 
 
-def run_trials(specs: Sequence[TrialSpec], store: TrialStore, workers: int = 1,
-               desc: str = "trials", quiet: bool = False) -> list[TrialResult]:
+def run_trials(
+    specs: Sequence[TrialSpec],
+    store: TrialStore,
+    workers: int = 1,
+    desc: str = "trials",
+    quiet: bool = False,
+) -> list[TrialResult]:
     """Run the specs not yet in ``store``; returns every stored result of these specs."""
     wanted = {(s.task, s.learner, s.trial) for s in specs}
     done_keys = store.done_keys
     todo = [s for s in specs if (s.task, s.learner, s.trial) not in done_keys]
     finished = [r for r in store.results() if r.key in wanted]
-    bar = tqdm(total=len(specs), initial=len(specs) - len(todo), desc=desc, unit="trial",
-               disable=quiet, dynamic_ncols=True)
+    bar = tqdm(
+        total=len(specs),
+        initial=len(specs) - len(todo),
+        desc=desc,
+        unit="trial",
+        disable=quiet,
+        dynamic_ncols=True,
+    )
     _postfix(bar, finished)
     try:
         if workers <= 1 or len(todo) <= 1:

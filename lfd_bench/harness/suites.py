@@ -1,4 +1,4 @@
-"""Suites: which learners a paper compared, how its demonstrations are recorded, what its table shows.
+"""Suites: a paper's learners, how its demonstrations are recorded, what its table shows.
 
 A suite is data over shared mechanisms: the demonstrator of its modality, the learner names, the
 metric columns of its reproduction table, and the frozen seed of its ``paper`` split.

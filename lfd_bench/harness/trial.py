@@ -72,25 +72,28 @@ def prepare(scene: Scene, seed: int) -> None:
     scene.reset(sample_placement(scene.task, rng), rng)
 
 
-def run_trial(spec: TrialSpec, *, keep_trace: bool = False,
-              on_sample: Callable[[Scene], None] | None = None) -> tuple[TrialResult, Trace | None]:
+def run_trial(
+    spec: TrialSpec, *, keep_trace: bool = False, on_sample: Callable[[Scene], None] | None = None
+) -> tuple[TrialResult, Trace | None]:
     """Run one trial in this process; returns its result (and the execution trace if asked).
 
     ``on_sample`` is called at every trace sample of the execution (for videos).
     """
     import json
 
-    start = time.perf_counter()
     task = get_task(spec.task)
-    scene = scene_for(spec.task)
+    scene = scene_for(spec.task)  # compiled once per process: not part of the trial's time
     skill = _skill(spec.learner, spec.task, json.dumps(spec.skill, sort_keys=True))
+    perception = _perception(spec.perception, spec.position_noise, spec.yaw_noise)
+    perception.prepare(scene)
+    arm_ik(task.robot)
+    start = time.perf_counter()
     prepare(scene, spec.seed)
     steps = int(round(0.3 / scene.model.opt.timestep))  # the settling in reset
     metrics: dict[str, float] = {}
     failure: str | None = None
     success = False
     trace = None
-    perception = _perception(spec.perception, spec.position_noise, spec.yaw_noise)
     estimates = perception.localize(scene, stream(spec.seed, PERCEPTION))
     errors = pose_errors(scene, estimates)
     metrics.update(errors)
@@ -104,7 +107,9 @@ def run_trial(spec: TrialSpec, *, keep_trace: bool = False,
         ctx = PlanningContext(task, arm_ik(task.robot), scene.arm_q(), scene.model.opt.timestep)
         plan = skill.plan(estimates, ctx, stream(spec.seed, PLANNING))
         if plan.duration > task.time_limit_s:
-            raise PlanningError(f"plan takes {plan.duration:.0f} s, over the {task.time_limit_s:.0f} s limit")
+            raise PlanningError(
+                f"plan takes {plan.duration:.0f} s, over the {task.time_limit_s:.0f} s limit"
+            )
         trace = Executor(scene, task.time_limit_s, on_sample).run(plan)
         steps += trace.sim_steps
         metrics["execution_time_s"] = trace.execution_s
@@ -115,8 +120,14 @@ def run_trial(spec: TrialSpec, *, keep_trace: bool = False,
     except PhysicsUnstableError:
         failure = "physics unstable"
     result = TrialResult(
-        task=spec.task, learner=spec.learner, trial=spec.trial, seed=spec.seed, success=bool(success),
-        failure=None if success else (failure or "unspecified"), metrics=metrics, sim_steps=steps,
+        task=spec.task,
+        learner=spec.learner,
+        trial=spec.trial,
+        seed=spec.seed,
+        success=bool(success),
+        failure=None if success else (failure or "unspecified"),
+        metrics=metrics,
+        sim_steps=steps,
         wall_s=time.perf_counter() - start,
     )
     return result, (trace if keep_trace else None)

@@ -43,7 +43,9 @@ class PlanningContext:
 class Skill(Protocol):
     """A learnt, serialisable skill for one task."""
 
-    def plan(self, estimates: dict[str, Pose], ctx: PlanningContext, rng: np.random.Generator) -> Plan:
+    def plan(
+        self, estimates: dict[str, Pose], ctx: PlanningContext, rng: np.random.Generator
+    ) -> Plan:
         """Plan a trial from perceived object poses (never the true ones)."""
         ...
 
@@ -99,8 +101,13 @@ def get_learner(name: str) -> Learner:
 
 def save_skill(skill: Skill, learner: str, task: TaskSpec, path: str | Path) -> Path:
     path = Path(path)
-    doc = {"format": FORMAT_VERSION, "learner": learner, "task": task.id, "versions": versions(),
-           "skill": skill.to_dict()}
+    doc = {
+        "format": FORMAT_VERSION,
+        "learner": learner,
+        "task": task.id,
+        "versions": versions(),
+        "skill": skill.to_dict(),
+    }
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(path.name + ".tmp")
     tmp.write_text(json.dumps(doc, indent=1))
@@ -118,14 +125,24 @@ def load_skill(path: str | Path, learner: str, task: TaskSpec) -> Skill:
     except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
         raise InvalidSkillFileError(f"{path}: not a valid skill file ({exc})") from None
     if not isinstance(doc, dict) or not {"format", "learner", "task", "skill"} <= set(doc):
-        raise InvalidSkillFileError(f"{path}: not a skill file (needs format, learner, task, skill)")
+        raise InvalidSkillFileError(
+            f"{path}: not a skill file (needs format, learner, task, skill)"
+        )
     if doc["format"] != FORMAT_VERSION:
-        raise InvalidSkillFileError(f"{path}: skill format {doc['format']}, expected {FORMAT_VERSION}")
+        raise InvalidSkillFileError(
+            f"{path}: skill format {doc['format']}, expected {FORMAT_VERSION}"
+        )
     if doc["task"] != task.id:
-        raise InvalidSkillFileError(f"{path}: skill was learnt for {doc['task']!r}, not {task.id!r}")
+        raise InvalidSkillFileError(
+            f"{path}: skill was learnt for {doc['task']!r}, not {task.id!r}"
+        )
     if doc["learner"] != learner:
-        raise InvalidSkillFileError(f"{path}: skill is from learner {doc['learner']!r}, not {learner!r}")
+        raise InvalidSkillFileError(
+            f"{path}: skill is from learner {doc['learner']!r}, not {learner!r}"
+        )
     try:
         return get_learner(learner).skill_from_dict(doc["skill"], task)
     except (KeyError, TypeError, ValueError) as exc:
-        raise InvalidSkillFileError(f"{path}: malformed skill ({type(exc).__name__}: {exc})") from None
+        raise InvalidSkillFileError(
+            f"{path}: malformed skill ({type(exc).__name__}: {exc})"
+        ) from None

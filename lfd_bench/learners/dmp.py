@@ -44,16 +44,24 @@ class MotionPrimitive:
 
     def to_dict(self) -> dict[str, Any]:
         return {
-            "kind": "motion", "subskill": self.subskill, "target": self.target,
+            "kind": "motion",
+            "subskill": self.subskill,
+            "target": self.target,
             "dmp": self.dmp.to_dict(),
-            "tcp_in_target": None if self.tcp_in_target is None else self.tcp_in_target.to_array().tolist(),
+            "tcp_in_target": None
+            if self.tcp_in_target is None
+            else self.tcp_in_target.to_array().tolist(),
         }
 
     @staticmethod
     def from_dict(d: dict[str, Any]) -> MotionPrimitive:
         rel = d["tcp_in_target"]
-        return MotionPrimitive(str(d["subskill"]), d["target"], DiscreteDMP.from_dict(d["dmp"]),
-                               None if rel is None else Pose.from_array(np.asarray(rel, dtype=float)))
+        return MotionPrimitive(
+            str(d["subskill"]),
+            d["target"],
+            DiscreteDMP.from_dict(d["dmp"]),
+            None if rel is None else Pose.from_array(np.asarray(rel, dtype=float)),
+        )
 
 
 @dataclass(frozen=True)
@@ -63,8 +71,12 @@ class GripperAction:
     duration: float
 
     def to_dict(self) -> dict[str, Any]:
-        return {"kind": "gripper", "subskill": self.subskill, "command": self.command,
-                "duration": self.duration}
+        return {
+            "kind": "gripper",
+            "subskill": self.subskill,
+            "command": self.command,
+            "duration": self.duration,
+        }
 
     @staticmethod
     def from_dict(d: dict[str, Any]) -> GripperAction:
@@ -78,8 +90,13 @@ def _average_spans(spans: list[MotionStep], samples: int = 500) -> tuple[np.ndar
     """Time-normalise the same sub-skill from several demonstrations and average it."""
     duration = float(np.mean([s.t[-1] for s in spans]))
     u = np.linspace(0.0, 1.0, samples)
-    q = np.mean([np.stack([np.interp(u, s.t / s.t[-1], s.q[:, j]) for j in range(s.q.shape[1])], 1)
-                 for s in spans], axis=0)
+    q = np.mean(
+        [
+            np.stack([np.interp(u, s.t / s.t[-1], s.q[:, j]) for j in range(s.q.shape[1])], 1)
+            for s in spans
+        ],
+        axis=0,
+    )
     return u * duration, q
 
 
@@ -93,7 +110,9 @@ class SkillLibrary:
     def subskills(self) -> list[str]:
         return [e.subskill for e in self.entries]
 
-    def plan(self, estimates: dict[str, Pose], ctx: PlanningContext, rng: np.random.Generator) -> Plan:
+    def plan(
+        self, estimates: dict[str, Pose], ctx: PlanningContext, rng: np.random.Generator
+    ) -> Plan:
         q = np.asarray(ctx.q_start, dtype=float)
         segments = []
         for i, entry in enumerate(self.entries):
@@ -107,8 +126,13 @@ class SkillLibrary:
             else:
                 if entry.target not in estimates:
                     raise UnknownNameError("perceived object", entry.target, estimates)
-                goal = joint_goal(ctx.ik, self.task.object(entry.target), estimates[entry.target],
-                                  entry.tcp_in_target, dmp.goal)
+                goal = joint_goal(
+                    ctx.ik,
+                    self.task.object(entry.target),
+                    estimates[entry.target],
+                    entry.tcp_in_target,
+                    dmp.goal,
+                )
             t, x, _ = dmp.rollout(x0=q, goal=goal, duration=dmp.duration, dt=ctx.dt)
             segments.append(ArmSegment(name, t, x))
             q = x[-1]
@@ -140,19 +164,28 @@ class DMPLearner:
         entries: list[Entry] = []
         for k, first in enumerate(per_demo[0]):
             if isinstance(first, GripperStep):
-                entries.append(GripperAction(first.subskill, GRIPPER_COMMAND[first.command], first.duration))
+                entries.append(
+                    GripperAction(first.subskill, GRIPPER_COMMAND[first.command], first.duration)
+                )
                 continue
             spans = [steps[k] for steps in per_demo]
             t, q = (first.t, first.q) if len(spans) == 1 else _average_spans(spans)
             rel = None
             if first.target is not None:
                 obj = task.object(first.target)
-                rel = relative_pose(demo_frame(obj, first.target_pose), Pose.from_array(first.tcp[-1]))
-            entries.append(MotionPrimitive(first.subskill, first.target,
-                                           DiscreteDMP.fit(t, q, self.config), rel))
+                rel = relative_pose(
+                    demo_frame(obj, first.target_pose), Pose.from_array(first.tcp[-1])
+                )
+            entries.append(
+                MotionPrimitive(
+                    first.subskill, first.target, DiscreteDMP.fit(t, q, self.config), rel
+                )
+            )
         return SkillLibrary(task, entries)
 
     def skill_from_dict(self, data: dict[str, Any], task: TaskSpec) -> SkillLibrary:
-        entries = [MotionPrimitive.from_dict(e) if e["kind"] == "motion" else GripperAction.from_dict(e)
-                   for e in data["entries"]]
+        entries = [
+            MotionPrimitive.from_dict(e) if e["kind"] == "motion" else GripperAction.from_dict(e)
+            for e in data["entries"]
+        ]
         return SkillLibrary(task, entries)

@@ -56,19 +56,29 @@ def taught_steps(demo: Demonstration, task: TaskSpec) -> list[TaughtStep]:
             open_start = e
         elif e.kind == "end_demo":
             if open_start is None:
-                raise InvalidDemoFileError(f"{demo.task}: End Demo at t={e.t:.2f} without Start Demo")
+                raise InvalidDemoFileError(
+                    f"{demo.task}: End Demo at t={e.t:.2f} without Start Demo"
+                )
             sel = (q.t >= open_start.t) & (q.t <= e.t)
             if sel.sum() < 10:
-                raise InvalidDemoFileError(f"{demo.task}: sub-skill {e.info.get('subskill')!r} too short")
+                raise InvalidDemoFileError(
+                    f"{demo.task}: sub-skill {e.info.get('subskill')!r} too short"
+                )
             target = open_start.info.get("target")
             target_pose = None
             if target is not None:
                 stream = demo.stream(f"object/{target}/pose")
                 target_pose = Pose.from_array(stream.x[0])
-            steps.append(MotionStep(
-                subskill=str(open_start.info.get("subskill")), target=target,
-                t=q.t[sel] - q.t[sel][0], q=q.x[sel], tcp=tcp.x[sel], target_pose=target_pose,
-            ))
+            steps.append(
+                MotionStep(
+                    subskill=str(open_start.info.get("subskill")),
+                    target=target,
+                    t=q.t[sel] - q.t[sel][0],
+                    q=q.x[sel],
+                    tcp=tcp.x[sel],
+                    target_pose=target_pose,
+                )
+            )
             open_start = None
         elif e.kind in ("open_gripper", "close_gripper"):
             nxt = events[i + 1].t if i + 1 < len(events) else demo.duration

@@ -55,7 +55,9 @@ class WaypointProgram:
     task: TaskSpec
     steps: tuple[dict[str, Any], ...]
 
-    def plan(self, estimates: dict[str, Pose], ctx: PlanningContext, rng: np.random.Generator) -> Plan:
+    def plan(
+        self, estimates: dict[str, Pose], ctx: PlanningContext, rng: np.random.Generator
+    ) -> Plan:
         q = np.asarray(ctx.q_start, dtype=float)
         segments = []
         for i, step in enumerate(self.steps):
@@ -83,13 +85,25 @@ class WaypointReplayLearner:
         steps: list[dict[str, Any]] = []
         for s in taught_steps(demos[0], task):
             if isinstance(s, GripperStep):
-                steps.append({"kind": "gripper", "subskill": s.subskill,
-                              "command": GRIPPER_COMMAND[s.command], "duration": s.duration})
+                steps.append(
+                    {
+                        "kind": "gripper",
+                        "subskill": s.subskill,
+                        "command": GRIPPER_COMMAND[s.command],
+                        "duration": s.duration,
+                    }
+                )
                 continue
             previous = 0.0
             for t, q in key_poses(s):
-                steps.append({"kind": "move", "subskill": s.subskill, "q": q.tolist(),
-                              "duration": max(0.5, t - previous)})
+                steps.append(
+                    {
+                        "kind": "move",
+                        "subskill": s.subskill,
+                        "q": q.tolist(),
+                        "duration": max(0.5, t - previous),
+                    }
+                )
                 previous = t
         return WaypointProgram(task, tuple(steps))
 

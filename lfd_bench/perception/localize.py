@@ -18,7 +18,12 @@ import numpy as np
 
 from lfd_bench.exceptions import UnknownNameError
 from lfd_bench.geometry import Pose, quat_yaw, yaw_quat
-from lfd_bench.perception.aruco import camera_extrinsics, camera_intrinsics, detect_markers, render_rgb
+from lfd_bench.perception.aruco import (
+    camera_extrinsics,
+    camera_intrinsics,
+    detect_markers,
+    render_rgb,
+)
 from lfd_bench.sim.scene import Scene
 
 IMAGE_SIZE = (1280, 960)
@@ -27,6 +32,10 @@ IMAGE_SIZE = (1280, 960)
 
 class Perception(Protocol):
     name: str
+
+    def prepare(self, scene: Scene) -> None:
+        """One-off set-up for a scene (e.g. a renderer), kept out of per-trial timings."""
+        ...
 
     def localize(self, scene: Scene, rng: np.random.Generator) -> dict[str, Pose]:
         """Estimated poses of the task's rigid objects (missing: not found)."""
@@ -45,11 +54,16 @@ class OraclePerception:
     yaw_noise: float = 0.0
     name: str = "oracle"
 
+    def prepare(self, scene: Scene) -> None:
+        pass
+
     def localize(self, scene: Scene, rng: np.random.Generator) -> dict[str, Pose]:
         out = {}
         for obj in scene.task.rigid_objects:
             true = scene.object_pose(obj.name)
-            noise = rng.normal(0.0, self.position_noise, size=3) if self.position_noise else np.zeros(3)
+            noise = (
+                rng.normal(0.0, self.position_noise, size=3) if self.position_noise else np.zeros(3)
+            )
             dyaw = rng.normal(0.0, self.yaw_noise) if self.yaw_noise else 0.0
             out[obj.name] = Pose(true.pos + noise, (Pose(np.zeros(3), yaw_quat(dyaw)) @ true).quat)
         return out
@@ -63,6 +77,9 @@ class VisionPerception:
     def __init__(self) -> None:
         self._renderers: dict[int, mujoco.Renderer] = {}
 
+    def prepare(self, scene: Scene) -> None:
+        self._renderer(scene)
+
     def _renderer(self, scene: Scene) -> mujoco.Renderer:
         key = id(scene.model)
         if key not in self._renderers:
@@ -71,7 +88,9 @@ class VisionPerception:
 
     def image(self, scene: Scene) -> np.ndarray:
         w, h = IMAGE_SIZE
-        return render_rgb(scene.model, scene.data, scene.task.camera, w, h, renderer=self._renderer(scene))
+        return render_rgb(
+            scene.model, scene.data, scene.task.camera, w, h, renderer=self._renderer(scene)
+        )
 
     def localize(self, scene: Scene, rng: np.random.Generator) -> dict[str, Pose]:
         m, d, task = scene.model, scene.data, scene.task
@@ -79,8 +98,9 @@ class VisionPerception:
         K = camera_intrinsics(m, task.camera, w, h)
         cam_R, cam_p = camera_extrinsics(m, d, task.camera)
         markers = {o.marker.id: o for o in task.rigid_objects if o.marker is not None}
-        found = detect_markers(self.image(scene), K, {i: o.marker.size for i, o in markers.items()},
-                               cam_R, cam_p)
+        found = detect_markers(
+            self.image(scene), K, {i: o.marker.size for i, o in markers.items()}, cam_R, cam_p
+        )
         out = {}
         for marker_id, seen in found.items():
             obj = markers[marker_id]

@@ -15,8 +15,9 @@ def relative_pose(reference: Pose, tcp: Pose) -> Pose:
     return reference.inverse() @ tcp
 
 
-def joint_goal(ik: ArmIK, obj: ObjectSpec, estimate: Pose, tcp_in_object: Pose,
-               q_demo: np.ndarray) -> np.ndarray:
+def joint_goal(
+    ik: ArmIK, obj: ObjectSpec, estimate: Pose, tcp_in_object: Pose, q_demo: np.ndarray
+) -> np.ndarray:
     """Joints putting the TCP at ``tcp_in_object`` relative to the perceived object.
 
     Among the object's symmetric frames the one whose solution is nearest the demonstrated

@@ -34,8 +34,9 @@ class ArmIK:
         attach_robot(root, robot)
         self.model = mujoco.MjModel.from_xml_string(root.to_xml_string(), assets=root.get_assets())
         self.robot = robot
-        self.qadr = np.array([self.model.jnt_qposadr[self.model.joint(f"arm/{j}").id]
-                              for j in robot.arm_joints])
+        self.qadr = np.array(
+            [self.model.jnt_qposadr[self.model.joint(f"arm/{j}").id] for j in robot.arm_joints]
+        )
         self.configuration = mink.Configuration(self.model)
         self.frame_task = mink.FrameTask(
             "arm/gripper/pinch", "site", position_cost=1.0, orientation_cost=0.5, lm_damping=1e-6
@@ -54,7 +55,9 @@ class ArmIK:
         t = self.configuration.get_transform_frame_to_world("arm/gripper/pinch", "site")
         return Pose(np.asarray(t.translation()), np.asarray(t.rotation().wxyz))
 
-    def solve(self, target: Pose, q_init: np.ndarray, max_iters: int = 300, dt: float = 0.05) -> np.ndarray:
+    def solve(
+        self, target: Pose, q_init: np.ndarray, max_iters: int = 300, dt: float = 0.05
+    ) -> np.ndarray:
         """Arm joints reaching ``target``; raises :class:`PlanningError` if it does not converge."""
         self.configuration.update(self._full(q_init))
         self.posture_task.set_target(self._full(q_init))
@@ -66,13 +69,15 @@ class ArmIK:
             err = self.frame_task.compute_error(self.configuration)
             if np.linalg.norm(err[:3]) < POSITION_TOL and np.linalg.norm(err[3:]) < ORIENTATION_TOL:
                 return self.configuration.q[self.qadr].copy()
-            vel = mink.solve_ik(self.configuration, tasks, dt, solver="daqp", damping=1e-4,
-                                limits=self.limits)
+            vel = mink.solve_ik(
+                self.configuration, tasks, dt, solver="daqp", damping=1e-4, limits=self.limits
+            )
             self.configuration.integrate_inplace(vel, dt)
         err = self.frame_task.compute_error(self.configuration)
+        mm, deg = np.linalg.norm(err[:3]) * 1000, np.degrees(np.linalg.norm(err[3:]))
         raise PlanningError(
             f"IK did not converge for TCP at {np.round(target.pos, 3).tolist()} "
-            f"(residual {np.linalg.norm(err[:3]) * 1000:.1f} mm, {np.degrees(np.linalg.norm(err[3:])):.1f} deg)"
+            f"(residual {mm:.1f} mm, {deg:.1f} deg)"
         )
 
     def solve_path(self, targets: list[Pose], q_init: np.ndarray) -> np.ndarray:

@@ -41,18 +41,27 @@ class Trace:
         return np.asarray(self.t), np.asarray(self.tcp), np.asarray(self.q)
 
 
+_DIVERGENCE = (
+    mujoco.mjtWarning.mjWARN_BADQACC,
+    mujoco.mjtWarning.mjWARN_BADQVEL,
+    mujoco.mjtWarning.mjWARN_BADQPOS,
+)
+
+
 def _check_stable(scene: Scene) -> None:
+    """MuJoCo resets the data when a state goes non-finite and counts a warning: either means the
+    physics diverged."""
     d = scene.data
-    bad = d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number
-    if bad or not np.isfinite(d.qacc).all() or not np.isfinite(d.qpos).all():
+    if any(d.warning[w].number for w in _DIVERGENCE) or not np.isfinite(d.qacc).all():
         raise PhysicsUnstableError("physics unstable")
 
 
 class Executor:
     """Runs plans on a scene; one executor per scene."""
 
-    def __init__(self, scene: Scene, time_limit_s: float,
-                 on_sample: Callable[[Scene], None] | None = None) -> None:
+    def __init__(
+        self, scene: Scene, time_limit_s: float, on_sample: Callable[[Scene], None] | None = None
+    ) -> None:
         self.scene = scene
         self.on_sample = on_sample
         """Called at every trace sample (25 Hz): video recording hooks in here."""
@@ -60,7 +69,9 @@ class Executor:
         self.dt = scene.model.opt.timestep
         self._trace_every = max(1, int(round(1.0 / (TRACE_HZ * self.dt))))
         m = scene.model
-        self._kv_over_kp = -m.actuator_biasprm[scene.arm_act, 2] / m.actuator_gainprm[scene.arm_act, 0]
+        self._kv_over_kp = (
+            -m.actuator_biasprm[scene.arm_act, 2] / m.actuator_gainprm[scene.arm_act, 0]
+        )
 
     def _setpoints(self, segment: ArmSegment, n: int) -> np.ndarray:
         """Servo set-points for each physics step of a segment, velocity feed-forward included."""

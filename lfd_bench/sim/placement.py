@@ -25,7 +25,8 @@ def _draw(obj: ObjectSpec, rng: np.random.Generator) -> Pose:
 
 def _overlaps(pose: Pose, obj: ObjectSpec, placed: list[tuple[Pose, ObjectSpec]]) -> bool:
     return any(
-        np.linalg.norm(pose.pos[:2] - other.pos[:2]) < obj.radius + spec.radius for other, spec in placed
+        np.linalg.norm(pose.pos[:2] - other.pos[:2]) < obj.radius + spec.radius
+        for other, spec in placed
     )
 
 
@@ -48,14 +49,17 @@ def sample_placement(task: TaskSpec, rng: np.random.Generator) -> Placement:
 def demo_placement(task: TaskSpec) -> Placement:
     """The scene the demonstrator teaches in: nominal poses shifted by each ``demo_offset``."""
     return {
-        o.name: Pose(np.array([o.pos[0] + o.demo_offset[0], o.pos[1] + o.demo_offset[1], o.pos[2]]),
-                     yaw_quat(o.demo_offset[2]))
+        o.name: Pose(
+            np.array([o.pos[0] + o.demo_offset[0], o.pos[1] + o.demo_offset[1], o.pos[2]]),
+            yaw_quat(o.demo_offset[2]),
+        )
         for o in task.rigid_objects
     }
 
 
-def particle_lattice(count: int, radius: float, inner_radius: float, floor: float,
-                     rng: np.random.Generator) -> np.ndarray:
+def particle_lattice(
+    count: int, radius: float, inner_radius: float, floor: float, rng: np.random.Generator
+) -> np.ndarray:
     """Positions (count, 3) of particles stacked in layers inside a cylinder, container frame."""
     pitch = 2.05 * radius
     ring = []

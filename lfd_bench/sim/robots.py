@@ -47,11 +47,12 @@ UR5_2F85 = RobotSpec(
     arm_file="ur5",
     gripper_file="gripper_2f85",
     arm_joints=("shoulder_pan", "shoulder_lift", "elbow", "wrist_1", "wrist_2", "wrist_3"),
-    # A ready pose beside the work area, TCP at (0.28, -0.12, 0.38) pointing down, fingers closing
-    # along x (so a side grasp is a pure wrist-1 pitch away, far from the wrist singularity). Away from the
-    # objects on purpose: every reach then moves the big joints by a good fraction of a radian in
-    # a consistent direction, so joint-space DMP goal scaling stays near 1 (a joint that barely
-    # moves in the demo and a lot in a trial would get its tremor magnified many times).
+    # A ready pose beside the work area, TCP at (0.28, -0.12, 0.38) pointing down, fingers
+    # closing along x (a side grasp is then a pure wrist-1 pitch away, far from the wrist
+    # singularity). Away from the objects on purpose: every reach then moves the big joints by a
+    # good fraction of a radian in a consistent direction, so joint-space DMP goal scaling stays
+    # near 1 (a joint that barely moves in the demo and a lot in a trial would get its tremor
+    # magnified many times).
     home=(-0.7714, -2.0064, 1.661, -1.2254, -1.5708, -0.7714),
     base_pos=(0.0, 0.0, 0.0),
     # With this URDF-style base frame the arm reaches along +x at shoulder_pan = 0, over the table.

@@ -47,8 +47,13 @@ def _attach_object(arena: mjcf.RootElement, obj: ObjectSpec, index: int) -> None
     model.model = obj.name if obj.count == 1 else f"{obj.name}{index}"
     if obj.marker is not None:
         site = model.find("site", "marker")
-        add_marker(model.find("body", "body"), obj.marker.id, obj.marker.size, pos=site.pos,
-                   quat=site.quat if site.quat is not None else (1, 0, 0, 0))
+        add_marker(
+            model.find("body", "body"),
+            obj.marker.id,
+            obj.marker.size,
+            pos=site.pos,
+            quat=site.quat if site.quat is not None else (1, 0, 0, 0),
+        )
     frame = arena.worldbody.attach(model)
     if obj.drag:
         frame.add("joint", type="free", damping=obj.drag)
@@ -60,8 +65,13 @@ def _add_hand(arena: mjcf.RootElement) -> None:
     """The synthetic human's hand: a mocap body that pulls the gripper base through a soft weld."""
     arena.worldbody.add("body", name="human_hand", mocap=True, pos=[0, 0, 1.0])
     arena.equality.add(
-        "weld", name=HAND_WELD, body1="human_hand", body2="arm/gripper/base",
-        relpose=[0, 0, 0, 1, 0, 0, 0], active=False, solref=[0.02, 1.0],
+        "weld",
+        name=HAND_WELD,
+        body1="human_hand",
+        body2="arm/gripper/base",
+        relpose=[0, 0, 0, 1, 0, 0, 0],
+        active=False,
+        solref=[0.02, 1.0],
     )
 
 
@@ -102,8 +112,12 @@ class Scene:
         self.model = mujoco.MjModel.from_xml_string(root.to_xml_string(), assets=root.get_assets())
         self.data = mujoco.MjData(self.model)
         m = self.model
-        self.arm_qpos = np.array([m.jnt_qposadr[m.joint(f"arm/{j}").id] for j in self.robot.arm_joints])
-        self.arm_dof = np.array([m.jnt_dofadr[m.joint(f"arm/{j}").id] for j in self.robot.arm_joints])
+        self.arm_qpos = np.array(
+            [m.jnt_qposadr[m.joint(f"arm/{j}").id] for j in self.robot.arm_joints]
+        )
+        self.arm_dof = np.array(
+            [m.jnt_dofadr[m.joint(f"arm/{j}").id] for j in self.robot.arm_joints]
+        )
         self.arm_act = np.array([m.actuator(f"arm/{j}").id for j in self.robot.arm_joints])
         self.gripper_act = m.actuator("arm/gripper/fingers").id
         self.finger_qpos = np.array(
@@ -176,7 +190,8 @@ class Scene:
         local = particle_lattice(obj.count, radius, inner_r, floor, rng)
         for i, point in enumerate(local):
             self.set_object_pose(
-                f"{obj.name}{i}", Pose(container_pose.transform_point(point), np.array([1.0, 0, 0, 0]))
+                f"{obj.name}{i}",
+                Pose(container_pose.transform_point(point), np.array([1.0, 0, 0, 0])),
             )
 
     def set_arm(self, q: np.ndarray) -> None:
@@ -195,7 +210,10 @@ class Scene:
 
     def object_pose(self, name: str) -> Pose:
         h = self.objects[name]
-        return Pose(self.data.qpos[h.qpos : h.qpos + 3].copy(), self.data.qpos[h.qpos + 3 : h.qpos + 7].copy())
+        return Pose(
+            self.data.qpos[h.qpos : h.qpos + 3].copy(),
+            self.data.qpos[h.qpos + 3 : h.qpos + 7].copy(),
+        )
 
     def tcp_pose(self) -> Pose:
         mat = self.data.site_xmat[self.tcp_site].reshape(3, 3)

@@ -1,0 +1,118 @@
+"""Trials, seeding, workers, resume, faults and the regression check, end to end."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from lfd_bench.harness.check import compare_with_baseline
+from lfd_bench.harness.pipeline import reproduce_suite, trial_specs
+from lfd_bench.harness.runner import run_trials
+from lfd_bench.harness.store import TrialStore
+from lfd_bench.harness.trial import prepare, run_trial, trial_seed
+from lfd_bench.sim.placement import sample_placement
+from lfd_bench.sim.scene import scene_for
+from lfd_bench.tasks import get_task
+
+PICK = "kinesthetic/pick-place-block-v1"
+
+
+def _comparable(result) -> dict:
+    d = result.to_dict()
+    d.pop("wall_s")
+    return d
+
+
+def test_trial_seed_does_not_depend_on_how_many_trials():
+    assert [trial_seed(3, i) for i in range(5)] == [trial_seed(3, i) for i in range(8)][:5]
+    assert len({trial_seed(3, i) for i in range(100)}) == 100
+
+
+def test_placement_covers_the_paper_area_without_overlap():
+    task = get_task(PICK)
+    poses = [sample_placement(task, np.random.default_rng(i)) for i in range(300)]
+    xy = np.array([p["block"].pos[:2] for p in poses])
+    assert np.ptp(xy[:, 0]) > 0.28 and np.ptp(xy[:, 1]) > 0.28  # >= 30 x 30 cm, as the issue asks
+    for p in poses:
+        assert np.linalg.norm(p["block"].pos[:2] - p["box"].pos[:2]) >= 0.2
+
+
+def test_same_seed_same_trial(pick_prepared):
+    spec = trial_specs(pick_prepared, 1, 11, "oracle")[0]
+    a, _ = run_trial(spec)
+    b, _ = run_trial(spec)
+    assert _comparable(a) == _comparable(b)
+    scene = scene_for(PICK)
+    prepare(scene, spec.seed)
+    block = scene.object_pose("block").pos.copy()
+    prepare(scene, trial_seed(11, 1))
+    assert np.linalg.norm(scene.object_pose("block").pos - block) > 1e-3
+
+
+def test_dmp_trials_succeed_and_the_baseline_fails(pick_prepared):
+    specs = [s for s in trial_specs(pick_prepared, 3, 5, "vision")]
+    results = {s.learner: [] for s in specs}
+    for s in specs:
+        results[s.learner].append(run_trial(s)[0])
+    assert sum(r.success for r in results["dmp"]) == 3
+    assert all(r.metrics["pose_error_mm"] < 3.0 for r in results["dmp"])
+    assert sum(r.success for r in results["waypoint-replay"]) <= 1
+
+
+def test_unstable_physics_is_a_recorded_failure(pick_prepared):
+    spec = trial_specs(pick_prepared, 1, 2, "oracle")[0]
+
+    def blow_up(scene):
+        if scene.data.time > 1.0:
+            scene.data.qvel[scene.arm_dof[0]] = np.nan
+
+    result, _ = run_trial(spec, on_sample=blow_up)
+    assert not result.success and result.failure == "physics unstable"
+
+
+def test_workers_do_not_change_results_and_resume_loses_nothing(pick_prepared, tmp_path):
+    specs = [s for s in trial_specs(pick_prepared, 3, 9, "oracle") if s.learner == "dmp"]
+    serial = run_trials(specs, TrialStore(tmp_path / "w1", {"seed": 9}, False), 1, quiet=True)
+    pooled = run_trials(specs, TrialStore(tmp_path / "w2", {"seed": 9}, False), 2, quiet=True)
+    assert [_comparable(r) for r in serial] == [_comparable(r) for r in pooled]
+
+    # A killed run: two complete lines and half of the third.
+    run_dir = tmp_path / "w1"
+    lines = (run_dir / "trials.jsonl").read_text().splitlines(keepends=True)
+    (run_dir / "trials.jsonl").write_text("".join(lines[:2]) + lines[2][: len(lines[2]) // 2])
+    with pytest.raises(Exception, match="--resume"):
+        TrialStore(run_dir, {"seed": 9}, False)
+    resumed = run_trials(specs, TrialStore(run_dir, {"seed": 9}, True), 1, quiet=True)
+    assert [_comparable(r) for r in resumed] == [_comparable(r) for r in serial]
+    kept = (run_dir / "trials.jsonl").read_text().splitlines(keepends=True)
+    assert kept[:2] == lines[:2] and len(kept) == 3
+
+
+def test_check_passes_on_delivered_numbers_and_fails_on_inflated_ones(tmp_path):
+    summary = reproduce_suite(
+        "kinesthetic",
+        tmp_path / "run",
+        trials=2,
+        seed=None,
+        split="paper",
+        workers=2,
+        resume=False,
+        perception="oracle",
+        quiet=True,
+    )
+    rows = summary["results"]
+    honest = {
+        "suite": "kinesthetic",
+        "split": "paper",
+        "seed": summary["seed"],
+        "results": [{k: r[k] for k in ("task", "learner", "trials", "successes")} for r in rows],
+    }
+    assert compare_with_baseline(rows, honest).ok
+    inflated = json.loads(json.dumps(honest))
+    for entry in inflated["results"]:
+        entry["trials"], entry["successes"] = 10, 10
+    report = compare_with_baseline(rows, inflated)
+    assert not report.ok
+    assert any("REGRESSION" in line and "waypoint-replay" in line for line in report.lines)

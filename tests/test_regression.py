@@ -1,0 +1,17 @@
+"""The committed success tables still hold: ``lfd-bench check`` on the frozen paper split.
+
+This is the CI regression gate the issue asks for: it reruns every suite's paper split (40
+kinesthetic trials, under a minute on two cores) and fails when a success rate is significantly
+below its baseline in ``benchmarks/baselines/``.
+"""
+
+from __future__ import annotations
+
+from lfd_bench.harness.regression import run_check
+
+
+def test_paper_split_holds_its_baselines(capsys):
+    code = run_check(None, workers=2)
+    report = capsys.readouterr().out
+    assert code == 0, report
+    assert "REGRESSION" not in report
