@@ -24,31 +24,24 @@ EPILOG = """examples:
 """
 
 
-def _positive(kind: str):
+def _int_at_least(name: str, minimum: int):
+    """argparse type: an integer >= ``minimum``, with a message naming the option."""
+
     def parse(text: str) -> int:
         try:
             value = int(text)
         except ValueError:
             raise argparse.ArgumentTypeError(
-                f"{kind} must be a whole number, got {text!r}"
+                f"{name} must be a whole number, got {text!r}"
             ) from None
-        if value < 1:
-            raise argparse.ArgumentTypeError(f"{kind} must be at least 1, got {value}")
+        if value < minimum:
+            raise argparse.ArgumentTypeError(f"{name} must be at least {minimum}, got {value}")
         return value
 
     return parse
 
 
-def _seed(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(
-            f"seed must be a non-negative integer, got {text!r}"
-        ) from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"seed must be a non-negative integer, got {value}")
-    return value
+_seed = _int_at_least("--seed", 0)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -87,11 +80,11 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("task", help="task id")
     s.add_argument("--learner", required=True, help="learner name")
     s.add_argument("--skill", type=Path, help="skill .json (default: demonstrate and fit now)")
-    s.add_argument("--trials", type=_positive("--trials"), default=10)
+    s.add_argument("--trials", type=_int_at_least("--trials", 1), default=10)
     s.add_argument(
         "--seed", type=_seed, default=0, help="master seed; trial i is the same for any learner"
     )
-    s.add_argument("--workers", type=_positive("--workers"), default=1, help="processes")
+    s.add_argument("--workers", type=_int_at_least("--workers", 1), default=1, help="processes")
     s.add_argument(
         "--out", type=Path, required=True, help="run directory (trials.jsonl, summary.json)"
     )
@@ -109,7 +102,7 @@ def build_parser() -> argparse.ArgumentParser:
     s = sub.add_parser("reproduce", help="a paper's table: all its tasks and learners")
     s.add_argument("suite", help="suite name or 'all'")
     s.add_argument(
-        "--trials", type=_positive("--trials"), help="trials per task (default: the paper's)"
+        "--trials", type=_int_at_least("--trials", 1), help="trials per task (default: the paper's)"
     )
     s.add_argument("--seed", type=_seed, help="master seed (only with --split fresh)")
     s.add_argument(
@@ -118,7 +111,7 @@ def build_parser() -> argparse.ArgumentParser:
         default="paper",
         help="paper: the frozen seed behind the baselines; fresh: a new seed",
     )
-    s.add_argument("--workers", type=_positive("--workers"), default=2)
+    s.add_argument("--workers", type=_int_at_least("--workers", 1), default=2)
     s.add_argument("--out", type=Path, help="run directory (default runs/<suite>-<split>-<seed>)")
     s.add_argument("--json", type=Path, help="also write the summary here")
     s.add_argument("--resume", action="store_true", help="continue a run in --out")
@@ -126,7 +119,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     s = sub.add_parser("check", help="rerun the frozen paper split and compare with the baselines")
     s.add_argument("--baseline", type=Path, help="directory of <suite>.json baselines")
-    s.add_argument("--workers", type=_positive("--workers"), default=2)
+    s.add_argument("--workers", type=_int_at_least("--workers", 1), default=2)
     s.add_argument("--out", type=Path, help="run directory (default: a temporary one)")
     s.add_argument(
         "--update",

@@ -116,3 +116,21 @@ def test_check_passes_on_delivered_numbers_and_fails_on_inflated_ones(tmp_path):
     report = compare_with_baseline(rows, inflated)
     assert not report.ok
     assert any("REGRESSION" in line and "waypoint-replay" in line for line in report.lines)
+
+
+def test_check_command_exits_1_against_a_baseline_that_demands_more(tmp_path, capsys):
+    from lfd_bench.cli import main
+
+    baseline = {
+        "suite": "kinesthetic",
+        "split": "paper",
+        "seed": 20240501,
+        "results": [
+            {"task": t, "learner": "waypoint-replay", "trials": 3, "successes": 3}
+            for t in ("kinesthetic/pick-place-block-v1", "kinesthetic/pour-water-v1")
+        ],
+    }
+    (tmp_path / "kinesthetic.json").write_text(json.dumps(baseline))
+    assert main(["check", "--baseline", str(tmp_path)]) == 1
+    out = capsys.readouterr().out
+    assert "REGRESSION" in out and "waypoint-replay" in out

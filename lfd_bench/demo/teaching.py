@@ -2,7 +2,8 @@
 
 The paper's user pulls the UR5 in free-drive and clicks buttons in a menu: Start Demo, End Demo,
 Learn DMP, Open/Close Gripper, DMP Generation, Preview, Run. :class:`TeachingSession` offers the
-same operations. Free-drive is physical: the arm floats under gravity compensation with its servos
+teaching buttons; the three that use the result live in :mod:`lfd_bench.harness.interface`.
+Free-drive is physical: the arm floats under gravity compensation with its servos
 following the measured joints (only a little residual damping is left), and the person's hand is a
 mocap body welded softly to the gripper, so the arm moves only as the physics lets it. Every
 button press becomes an :class:`~lfd_bench.demo.record.Event`; the recorder samples joints, TCP

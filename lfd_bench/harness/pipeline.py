@@ -19,7 +19,7 @@ from lfd_bench.harness.results import TrialResult, json_safe, summarize
 from lfd_bench.harness.runner import run_trials
 from lfd_bench.harness.store import TrialStore
 from lfd_bench.harness.suites import SuiteSpec, get_suite
-from lfd_bench.harness.trial import TrialSpec, raw_step_rate, trial_seed
+from lfd_bench.harness.trial import TrialSpec, trial_seed
 from lfd_bench.learners.base import get_learner, load_skill, save_skill
 from lfd_bench.learners.taught_steps import teaching_metrics
 from lfd_bench.sim.scene import scene_for
@@ -101,29 +101,29 @@ def trial_specs(
     ]
 
 
-def _task_extras(prepared: Prepared, results: list[TrialResult]) -> dict[str, Any]:
-    """Task-level numbers for the summary: teaching metrics, raw stepping rate, overhead."""
-    rate = raw_step_rate(prepared.task.id)
-    return {
-        "teaching": teaching_metrics(prepared.demo),
-        "mj_step_rate": rate,
-        "demo_task_success": prepared.demo.meta.get("task_success"),
-    }
+def _overhead(group: list[TrialResult]) -> float | None:
+    """Mean trial wall time over the time raw ``mj_step`` needs for the same number of steps,
+    at the raw rate the same worker process measured on the same scene."""
+    ratios = [
+        r.wall_s * r.metrics["raw_step_rate"] / r.sim_steps
+        for r in group
+        if r.sim_steps and r.metrics.get("raw_step_rate")
+    ]
+    return float(np.mean(ratios)) if ratios else None
 
 
 def summary_rows(prepared: list[Prepared], results: list[TrialResult]) -> list[dict[str, Any]]:
-    paper = {p.task.id: p.task.paper for p in prepared}
+    """One row per (task, learner), with the task's teaching metrics and the harness overhead."""
+    by_task = {p.task.id: p for p in prepared}
+    paper = {t: p.task.paper for t, p in by_task.items()}
     rows = summarize(sorted(results, key=lambda r: (r.task, r.learner, r.trial)), paper)
-    extras = {p.task.id: _task_extras(p, results) for p in prepared}
     for row in rows:
-        extra = extras[row["task"]]
-        row["metrics"].update(extra["teaching"])
-        row["mj_step_rate"] = extra["mj_step_rate"]
+        demo = by_task[row["task"]].demo
+        row["metrics"].update(teaching_metrics(demo))
         group = [r for r in results if r.task == row["task"] and r.learner == row["learner"]]
-        steps = float(np.mean([r.sim_steps for r in group]))
-        wall = float(np.mean([r.wall_s for r in group]))
-        row["harness_overhead"] = wall / (steps / extra["mj_step_rate"]) if steps else None
-        row["demo_task_success"] = extra["demo_task_success"]
+        row["mj_step_rate"] = row["metrics"].get("raw_step_rate")
+        row["harness_overhead"] = _overhead(group)
+        row["demo_task_success"] = demo.meta.get("task_success")
     return rows
 
 

@@ -87,10 +87,11 @@ def run_trial(
     perception = _perception(spec.perception, spec.position_noise, spec.yaw_noise)
     perception.prepare(scene)
     arm_ik(task.robot)
+    step_rate = _process_step_rate(spec.task)
     start = time.perf_counter()
     prepare(scene, spec.seed)
     steps = int(round(0.3 / scene.model.opt.timestep))  # the settling in reset
-    metrics: dict[str, float] = {}
+    metrics: dict[str, float] = {"raw_step_rate": step_rate}
     failure: str | None = None
     success = False
     trace = None
@@ -136,6 +137,13 @@ def run_trial(
 def run_trial_worker(spec: TrialSpec) -> TrialResult:
     """Process-pool entry point."""
     return run_trial(spec)[0]
+
+
+@cache
+def _process_step_rate(task_id: str) -> float:
+    """Raw stepping rate of a task's scene in this process, under this process's CPU share, so a
+    trial's overhead is judged against what the same worker could step."""
+    return raw_step_rate(task_id)
 
 
 def raw_step_rate(task_id: str, steps: int = 3000) -> float:

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import partial
 from typing import Any
 
 import numpy as np
@@ -27,7 +28,7 @@ from lfd_bench.learners.base import PlanningContext, register
 from lfd_bench.learners.movement_primitive import DiscreteDMP, DMPConfig
 from lfd_bench.learners.taught_steps import GripperStep, MotionStep, taught_steps
 from lfd_bench.planning.goals import demo_frame, joint_goal, relative_pose
-from lfd_bench.planning.plan import ArmSegment, GripperSegment, Plan
+from lfd_bench.planning.plan import ArmSegment, GripperSegment, Plan, Segment, chain
 from lfd_bench.tasks import TaskSpec
 
 GRIPPER_COMMAND = {"open_gripper": 0.0, "close_gripper": 1.0}
@@ -113,30 +114,27 @@ class SkillLibrary:
     def plan(
         self, estimates: dict[str, Pose], ctx: PlanningContext, rng: np.random.Generator
     ) -> Plan:
-        q = np.asarray(ctx.q_start, dtype=float)
-        segments = []
-        for i, entry in enumerate(self.entries):
-            name = f"{i}:{entry.subskill}"
-            if isinstance(entry, GripperAction):
-                segments.append(GripperSegment(name, entry.command, entry.duration))
-                continue
-            dmp = entry.dmp
-            if entry.target is None:
-                goal = q + (dmp.goal - dmp.x0)
-            else:
-                if entry.target not in estimates:
-                    raise UnknownNameError("perceived object", entry.target, estimates)
-                goal = joint_goal(
-                    ctx.ik,
-                    self.task.object(entry.target),
-                    estimates[entry.target],
-                    entry.tcp_in_target,
-                    dmp.goal,
-                )
-            t, x, _ = dmp.rollout(x0=q, goal=goal, duration=dmp.duration, dt=ctx.dt)
-            segments.append(ArmSegment(name, t, x))
-            q = x[-1]
-        return Plan(tuple(segments))
+        return chain(
+            ctx.q_start,
+            [partial(self._segment, i, e, estimates, ctx) for i, e in enumerate(self.entries)],
+        )
+
+    def _segment(
+        self, i: int, entry: Entry, estimates: dict[str, Pose], ctx: PlanningContext, q: np.ndarray
+    ) -> Segment:
+        name = f"{i}:{entry.subskill}"
+        if isinstance(entry, GripperAction):
+            return GripperSegment(name, entry.command, entry.duration)
+        dmp = entry.dmp
+        if entry.target is None:
+            goal = q + (dmp.goal - dmp.x0)
+        else:
+            if entry.target not in estimates:
+                raise UnknownNameError("perceived object", entry.target, estimates)
+            obj = self.task.object(entry.target)
+            goal = joint_goal(ctx.ik, obj, estimates[entry.target], entry.tcp_in_target, dmp.goal)
+        t, x, _ = dmp.rollout(x0=q, goal=goal, duration=dmp.duration, dt=ctx.dt)
+        return ArmSegment(name, t, x)
 
     def to_dict(self) -> dict[str, Any]:
         return {"entries": [e.to_dict() for e in self.entries]}

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import partial
 from typing import Any
 
 import numpy as np
@@ -21,7 +22,7 @@ from lfd_bench.geometry import Pose
 from lfd_bench.learners.base import PlanningContext, register
 from lfd_bench.learners.dmp import GRIPPER_COMMAND
 from lfd_bench.learners.taught_steps import GripperStep, MotionStep, taught_steps
-from lfd_bench.planning.plan import ArmSegment, GripperSegment, Plan
+from lfd_bench.planning.plan import ArmSegment, GripperSegment, Plan, Segment, chain
 from lfd_bench.sim.motion import min_jerk_joint_path
 from lfd_bench.tasks import TaskSpec
 
@@ -58,18 +59,17 @@ class WaypointProgram:
     def plan(
         self, estimates: dict[str, Pose], ctx: PlanningContext, rng: np.random.Generator
     ) -> Plan:
-        q = np.asarray(ctx.q_start, dtype=float)
-        segments = []
-        for i, step in enumerate(self.steps):
-            name = f"{i}:{step['subskill']}"
-            if step["kind"] == "gripper":
-                segments.append(GripperSegment(name, step["command"], step["duration"]))
-                continue
-            goal = np.asarray(step["q"], dtype=float)
-            path = min_jerk_joint_path(q, goal, step["duration"], ctx.dt)
-            segments.append(ArmSegment(name, np.arange(len(path)) * ctx.dt, path))
-            q = goal
-        return Plan(tuple(segments))
+        return chain(
+            ctx.q_start, [partial(self._segment, i, s, ctx.dt) for i, s in enumerate(self.steps)]
+        )
+
+    @staticmethod
+    def _segment(i: int, step: dict[str, Any], dt: float, q: np.ndarray) -> Segment:
+        name = f"{i}:{step['subskill']}"
+        if step["kind"] == "gripper":
+            return GripperSegment(name, step["command"], step["duration"])
+        path = min_jerk_joint_path(q, np.asarray(step["q"], dtype=float), step["duration"], dt)
+        return ArmSegment(name, np.arange(len(path)) * dt, path)
 
     def to_dict(self) -> dict[str, Any]:
         return {"steps": list(self.steps)}

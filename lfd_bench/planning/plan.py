@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -47,11 +48,17 @@ class Plan:
         return [s for s in self.segments if isinstance(s, ArmSegment)]
 
 
-def interpolate(segment: ArmSegment, t: float) -> np.ndarray:
-    """Joint set-point of a segment at time ``t`` (clamped to its ends)."""
-    t = float(np.clip(t, 0.0, segment.duration))
-    i = int(np.searchsorted(segment.t, t, side="right")) - 1
-    i = min(max(i, 0), len(segment.t) - 2)
-    t0, t1 = segment.t[i], segment.t[i + 1]
-    u = 0.0 if t1 <= t0 else (t - t0) / (t1 - t0)
-    return segment.q[i] + u * (segment.q[i + 1] - segment.q[i])
+def chain(q_start: np.ndarray, makers: Iterable[Callable[[np.ndarray], Segment]]) -> Plan:
+    """A plan from segment makers, each called with the joints where the previous one ended.
+
+    Skills built of taught steps (a DMP library, a pendant program) all chain this way: every
+    motion starts where the last stopped, and gripper steps leave the arm where it is.
+    """
+    q = np.asarray(q_start, dtype=float)
+    segments: list[Segment] = []
+    for make in makers:
+        segment = make(q)
+        segments.append(segment)
+        if isinstance(segment, ArmSegment):
+            q = segment.q[-1]
+    return Plan(tuple(segments))
