@@ -1,0 +1,102 @@
+"""Task and demonstrator-script files: the registry, and clear errors for broken files."""
+
+from __future__ import annotations
+
+import shutil
+
+import pytest
+
+import lfd_bench.tasks as tasks_module
+from lfd_bench._resources import data_dir
+from lfd_bench.cli import main
+from lfd_bench.demo.script import load_script, script_for
+from lfd_bench.exceptions import InvalidTaskFileError, UnknownNameError
+from lfd_bench.tasks import TaskRegistry, get_task, load_task_file
+
+PICK = "kinesthetic/pick-place-block-v1"
+
+
+def test_registry_has_versioned_ids_and_paper_numbers():
+    task = get_task(PICK)
+    assert task.suite == "kinesthetic" and task.id.endswith("-v1")
+    assert task.paper["success_rate"] == 1.0 and task.trials_paper == 10
+    assert task.subskills == ("approach", "grab", "move", "release", "leave")
+    assert task.object("block").yaw_symmetry == 4
+
+
+def test_unknown_task_lists_the_valid_ones():
+    with pytest.raises(UnknownNameError) as info:
+        get_task("kinesthetic/pick-place-block-v9")
+    assert PICK in str(info.value)
+
+
+def test_every_task_has_a_demonstrator_script():
+    for task_id in tasks_module.registry().ids():
+        assert script_for(task_id).task == task_id
+
+
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ("id = 'kinesthetic/x-v1'\ntitle = [", "malformed TOML"),
+        ("id = 'kinesthetic/x-v1'\n", "missing required field"),
+    ],
+)
+def test_broken_task_files(tmp_path, text, message):
+    path = tmp_path / "broken.toml"
+    path.write_text(text)
+    with pytest.raises(InvalidTaskFileError, match=message) as info:
+        load_task_file(path)
+    assert str(path) in str(info.value)
+
+
+def test_ids_must_be_versioned(tmp_path):
+    text = (data_dir("tasks") / f"{PICK}.toml").read_text().replace(PICK, "kinesthetic/pick-place")
+    path = tmp_path / "t.toml"
+    path.write_text(text)
+    with pytest.raises(InvalidTaskFileError, match="must look like 'suite/name-v1'"):
+        load_task_file(path)
+
+
+def test_duplicate_ids_are_refused(tmp_path):
+    for name in ("a", "b"):
+        (tmp_path / "kinesthetic").mkdir(exist_ok=True)
+        shutil.copy(data_dir("tasks") / f"{PICK}.toml", tmp_path / "kinesthetic" / f"{name}.toml")
+    with pytest.raises(InvalidTaskFileError, match="duplicate task id"):
+        TaskRegistry(tmp_path)
+
+
+def test_unknown_object_field_names_the_valid_ones(tmp_path):
+    text = (
+        (data_dir("tasks") / f"{PICK}.toml")
+        .read_text()
+        .replace('asset = "block"', 'asset = "block"\ncolour = "green"')
+    )
+    path = tmp_path / "t.toml"
+    path.write_text(text)
+    with pytest.raises(InvalidTaskFileError, match="unknown fields.*colour.*valid"):
+        load_task_file(path)
+
+
+def test_malformed_task_file_through_the_cli(tmp_path, monkeypatch, capsys):
+    (tmp_path / "kinesthetic").mkdir()
+    (tmp_path / "kinesthetic" / "bad.toml").write_text("id = [")
+    monkeypatch.setattr(tasks_module, "data_dir", lambda name: tmp_path)
+    tasks_module.registry.cache_clear()
+    try:
+        assert main(["list"]) == 2
+    finally:
+        tasks_module.registry.cache_clear()
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "bad.toml" in err[0] and "malformed TOML" in err[0]
+
+
+def test_broken_demonstrator_script(tmp_path):
+    text = (data_dir("scripted_demos") / f"{PICK}.toml").read_text()
+    path = tmp_path / "s.toml"
+    path.write_text(text.replace('kind = "close_gripper"', 'kind = "wave"'))
+    with pytest.raises(InvalidTaskFileError, match="unknown step kind 'wave'; valid: motion"):
+        load_script(path)
+    path.write_text(text.replace("duration = 3.5, ", ""))
+    with pytest.raises(InvalidTaskFileError, match="via point misses"):
+        load_script(path)
