@@ -67,6 +67,11 @@ class ObjectSpec:
     def is_particles(self) -> bool:
         return self.fill is not None
 
+    @property
+    def instances(self) -> list[str]:
+        """Model names of its bodies: the name itself, or ``water0``, ``water1`` ... for a count."""
+        return [self.name] if self.count == 1 else [f"{self.name}{i}" for i in range(self.count)]
+
 
 @dataclass(frozen=True)
 class TaskSpec:

@@ -33,7 +33,6 @@ GRIPPER_MOTION_S = 1.0
 @dataclass
 class _Recorder:
     period: float
-    names: list[str]
     t: list[float] = field(default_factory=list)
     rows: dict[str, list[np.ndarray]] = field(default_factory=dict)
     next_t: float = 0.0
@@ -60,7 +59,7 @@ class TeachingSession:
         self.scene = scene
         self._events: list[Event] = []
         self._recording: str | None = None
-        self._rec = _Recorder(1.0 / rate_hz, [])
+        self._rec = _Recorder(1.0 / rate_hz)
         m, d = scene.model, scene.data
         self._kv_over_kp = (
             -m.actuator_biasprm[scene.arm_act, 2] / m.actuator_gainprm[scene.arm_act, 0]

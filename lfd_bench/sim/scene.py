@@ -42,9 +42,9 @@ def attach_robot(arena: mjcf.RootElement, robot: RobotSpec) -> None:
     mount.attach(arm)
 
 
-def _attach_object(arena: mjcf.RootElement, obj: ObjectSpec, index: int) -> None:
+def _attach_object(arena: mjcf.RootElement, obj: ObjectSpec, instance: str) -> None:
     model = _load("objects", obj.asset)
-    model.model = obj.name if obj.count == 1 else f"{obj.name}{index}"
+    model.model = instance
     if obj.marker is not None:
         site = model.find("site", "marker")
         add_marker(
@@ -84,8 +84,8 @@ def compose(task: TaskSpec) -> mjcf.RootElement:
     for body in ("arm/base", "arm/shoulder_link"):
         arena.contact.add("exclude", body1="table", body2=body)
     for obj in task.objects:
-        for i in range(obj.count):
-            _attach_object(arena, obj, i)
+        for instance in obj.instances:
+            _attach_object(arena, obj, instance)
     _add_hand(arena)
     return arena
 
@@ -127,12 +127,10 @@ class Scene:
         self.gripper_base = m.body("arm/gripper/base").id
         self.hand_mocap = m.body_mocapid[m.body("human_hand").id]
         self.hand_weld = m.equality(HAND_WELD).id
-        self.robot_bodies = self._subtree_bodies(m.body("arm/").id)
         self.gripper_bodies = self._subtree_bodies(self.gripper_base)
         self.objects: dict[str, BodyHandle] = {}
         for obj in task.objects:
-            for i in range(obj.count):
-                name = obj.name if obj.count == 1 else f"{obj.name}{i}"
+            for name in obj.instances:
                 # The free joint sits on the attachment frame, the parent of the object's body.
                 body = m.body_parentid[m.body(f"{name}/body").id]
                 jnt = m.body_jntadr[body]
@@ -184,13 +182,14 @@ class Scene:
     def _fill(self, obj: ObjectSpec, container_pose: Pose, rng: np.random.Generator) -> None:
         m = self.model
         inside = m.site(f"{obj.fill}/inside").id
-        radius = float(m.geom_size[m.body_geomadr[self.objects[f"{obj.name}0"].body]][0])
+        drops = obj.instances
+        radius = float(m.geom_size[m.body_geomadr[m.body(f"{drops[0]}/body").id]][0])
         inner_r = float(m.site_size[inside][0])
         floor = float(m.site_pos[inside][2] - m.site_size[inside][1])
         local = particle_lattice(obj.count, radius, inner_r, floor, rng)
         for i, point in enumerate(local):
             self.set_object_pose(
-                f"{obj.name}{i}",
+                drops[i],
                 Pose(container_pose.transform_point(point), np.array([1.0, 0, 0, 0])),
             )
 
@@ -224,8 +223,7 @@ class Scene:
         return float(0.085 - self.data.qpos[self.finger_qpos].sum())
 
     def particle_names(self, obj: str) -> list[str]:
-        spec = self.task.object(obj)
-        return [f"{obj}{i}" for i in range(spec.count)]
+        return self.task.object(obj).instances
 
 
 @cache
