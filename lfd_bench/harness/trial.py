@@ -7,6 +7,7 @@ mode and worker count. A planning failure or unstable physics is a recorded fail
 
 from __future__ import annotations
 
+import json
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -56,8 +57,6 @@ class TrialSpec:
 
 @cache
 def _skill(learner: str, task: str, skill_json: str) -> Skill:
-    import json
-
     return get_learner(learner).skill_from_dict(json.loads(skill_json), get_task(task))
 
 
@@ -79,8 +78,6 @@ def run_trial(
 
     ``on_sample`` is called at every trace sample of the execution (for videos).
     """
-    import json
-
     task = get_task(spec.task)
     scene = scene_for(spec.task)  # compiled once per process: not part of the trial's time
     skill = _skill(spec.learner, spec.task, json.dumps(spec.skill, sort_keys=True))
