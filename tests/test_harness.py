@@ -22,6 +22,7 @@ PICK = "kinesthetic/pick-place-block-v1"
 def _comparable(result) -> dict:
     d = result.to_dict()
     d.pop("wall_s")
+    d.pop("raw_step_rate")  # cost measurements, not results
     return d
 
 

@@ -105,9 +105,9 @@ def _overhead(group: list[TrialResult]) -> float | None:
     """Mean trial wall time over the time raw ``mj_step`` needs for the same number of steps,
     at the raw rate the same worker process measured on the same scene."""
     ratios = [
-        r.wall_s * r.metrics["raw_step_rate"] / r.sim_steps
+        r.wall_s * r.raw_step_rate / r.sim_steps
         for r in group
-        if r.sim_steps and r.metrics.get("raw_step_rate")
+        if r.sim_steps and np.isfinite(r.raw_step_rate)
     ]
     return float(np.mean(ratios)) if ratios else None
 
@@ -121,7 +121,8 @@ def summary_rows(prepared: list[Prepared], results: list[TrialResult]) -> list[d
         demo = by_task[row["task"]].demo
         row["metrics"].update(teaching_metrics(demo))
         group = [r for r in results if r.task == row["task"] and r.learner == row["learner"]]
-        row["mj_step_rate"] = row["metrics"].get("raw_step_rate")
+        rates = [r.raw_step_rate for r in group if np.isfinite(r.raw_step_rate)]
+        row["mj_step_rate"] = float(np.mean(rates)) if rates else None
         row["harness_overhead"] = _overhead(group)
         row["demo_task_success"] = demo.meta.get("task_success")
     return rows

@@ -60,7 +60,9 @@ class TrialResult:
     ``seed`` is the trial's own seed (from the run's master ``SeedSequence``), so a single trial can
     be replayed. ``failure`` names why a failed trial failed (``None`` on success). ``metrics`` are
     the task's paper metrics (NaN where a metric is undefined for this trial, e.g. the time to
-    complete a task that was not completed). ``sim_steps`` and ``wall_s`` measure cost.
+    complete a task that was not completed). ``sim_steps``, ``wall_s`` and ``raw_step_rate`` (the
+    raw ``mj_step`` rate the same worker measured on the same scene, for the harness-overhead
+    ratio) measure cost; they are the only fields that may differ between reruns of a trial.
     """
 
     task: str
@@ -72,6 +74,7 @@ class TrialResult:
     metrics: dict[str, float]
     sim_steps: int
     wall_s: float
+    raw_step_rate: float = math.nan
 
     def __post_init__(self) -> None:
         for name in ("task", "learner"):
@@ -96,6 +99,7 @@ class TrialResult:
             object.__setattr__(self, name, int(getattr(self, name)))
         object.__setattr__(self, "success", bool(self.success))
         object.__setattr__(self, "wall_s", float(self.wall_s))
+        object.__setattr__(self, "raw_step_rate", float(self.raw_step_rate))
         object.__setattr__(self, "metrics", {k: float(v) for k, v in self.metrics.items()})
 
     def _check_metrics(self) -> None:
@@ -126,12 +130,14 @@ class TrialResult:
         """
         if not isinstance(data, Mapping):
             raise InvalidArgumentError(f"a trial record must be a JSON object, got {data!r}")
-        missing = [f.name for f in fields(cls) if f.name not in data]
+        optional = {"raw_step_rate"}
+        missing = [f.name for f in fields(cls) if f.name not in data and f.name not in optional]
         if missing:
             raise InvalidArgumentError(f"trial record misses {', '.join(missing)}")
-        kwargs = {f.name: data[f.name] for f in fields(cls)}
-        if kwargs["wall_s"] is None:
-            kwargs["wall_s"] = math.nan
+        kwargs = {f.name: data[f.name] for f in fields(cls) if f.name in data}
+        for name in ("wall_s", "raw_step_rate"):
+            if kwargs.get(name, 0.0) is None:
+                kwargs[name] = math.nan
         metrics = kwargs["metrics"]
         if isinstance(metrics, Mapping):
             kwargs["metrics"] = {k: math.nan if v is None else v for k, v in metrics.items()}

@@ -88,7 +88,7 @@ def run_trial(
     start = time.perf_counter()
     prepare(scene, spec.seed)
     steps = int(round(0.3 / scene.model.opt.timestep))  # the settling in reset
-    metrics: dict[str, float] = {"raw_step_rate": step_rate}
+    metrics: dict[str, float] = {}
     failure: str | None = None
     success = False
     trace = None
@@ -127,6 +127,7 @@ def run_trial(
         metrics=metrics,
         sim_steps=steps,
         wall_s=time.perf_counter() - start,
+        raw_step_rate=step_rate,
     )
     return result, (trace if keep_trace else None)
 
