@@ -14,6 +14,7 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
+from model_checks import assert_random_control_is_clean, warnings_raised  # noqa: E402
 
 from lfd_bench._resources import data_dir  # noqa: E402
 from lfd_bench.geometry import Pose, yaw_quat  # noqa: E402
@@ -24,7 +25,6 @@ from lfd_bench.tasks import registry  # noqa: E402
 
 TASK_IDS = registry().ids()
 
-RANDOM_CONTROL_S = 1.0
 REST_S = 0.5
 # The arm links are gravity-compensated but the 0.9 kg gripper is not: the servos hold home with a
 # steady-state sag of ~2 mrad (elbow), ~1.5 mm at the TCP.
@@ -46,14 +46,6 @@ FK_TOL = 1e-6
 TCP_FROM_FLANGE = 0.145  # m along the tool axis: the 2F-85's pinch point
 
 
-def _warnings(data: mujoco.MjData) -> dict[str, int]:
-    return {
-        mujoco.mjtWarning(i).name: data.warning[i].number
-        for i in range(len(data.warning))
-        if data.warning[i].number
-    }
-
-
 def _reset(task_id: str, seed: int):
     scene = scene_for(task_id)
     rng = np.random.default_rng(seed)
@@ -67,15 +59,7 @@ def test_scene_steps_under_random_control(task_id: str) -> None:
     """1 s of uniformly random set-points within every actuator's ctrlrange, redrawn each step."""
     scene, _ = _reset(task_id, seed=0)
     m, d = scene.model, scene.data
-    assert m.actuator_ctrllimited.all(), "every actuator should have a ctrlrange"
-    low, high = m.actuator_ctrlrange.T
-    rng = np.random.default_rng(1234)
-    for _ in range(int(round(RANDOM_CONTROL_S / m.opt.timestep))):
-        d.ctrl[:] = rng.uniform(low, high)
-        mujoco.mj_step(m, d)
-    assert _warnings(d) == {}
-    for field in ("qpos", "qvel", "qacc", "act", "ctrl"):
-        assert np.isfinite(getattr(d, field)).all(), f"{field} is not finite"
+    assert_random_control_is_clean(m, d)
 
 
 @pytest.mark.parametrize("task_id", TASK_IDS)
@@ -104,7 +88,7 @@ def test_reset_is_a_calm_start_state(task_id: str, seed: int) -> None:
     assert not d.eq_active[scene.hand_weld], "the demonstrator's hand weld is on outside a demo"
 
     mujoco.mj_step(m, d, nstep=int(round(REST_S / m.opt.timestep)))
-    assert _warnings(d) == {}
+    assert warnings_raised(d) == {}
     for obj in scene.task.rigid_objects:
         pose = scene.object_pose(obj.name)
         h = scene.objects[obj.name]

@@ -25,6 +25,7 @@ import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from dm_control import mjcf  # noqa: E402
+from model_checks import assert_random_control_is_clean, warnings_raised  # noqa: E402
 
 from lfd_bench._resources import data_dir  # noqa: E402
 
@@ -66,7 +67,6 @@ UPPER_ARM = 0.4
 FOREARM = 0.321
 TOOL = 0.18
 
-RANDOM_CONTROL_S = 1.0
 IK_POS_TOL = 1e-4  # m, convergence
 IK_ROT_TOL = 1e-3  # rad
 MAX_IK_RESIDUAL = 2e-3  # m
@@ -198,14 +198,6 @@ def home_data(model: mujoco.MjModel) -> mujoco.MjData:
     mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
     mujoco.mj_forward(model, data)
     return data
-
-
-def _warnings(data: mujoco.MjData) -> dict[str, int]:
-    return {
-        mujoco.mjtWarning(i).name: data.warning[i].number
-        for i in range(len(data.warning))
-        if data.warning[i].number
-    }
 
 
 def pinch(side: str) -> str:
@@ -354,7 +346,7 @@ def test_home_is_calm() -> None:
     for side in SIDES:
         np.testing.assert_allclose(pinch0[side], HOME_PINCH[side], atol=2e-3)
     mujoco.mj_step(m, d, nstep=int(0.5 / m.opt.timestep))
-    assert _warnings(d) == {}
+    assert warnings_raised(d) == {}
     for side in SIDES:
         drift = np.linalg.norm(d.site_xpos[m.site(pinch(side)).id] - pinch0[side])
         assert drift < 1e-3, f"{side} hand drifted {drift * 1000:.2f} mm at home"
@@ -367,18 +359,11 @@ def test_home_is_calm() -> None:
 # --------------------------------------------------------------------------------------------
 
 
-def test_random_control_gives_no_warnings() -> None:
+def test_random_control_gives_nowarnings_raised() -> None:
     """1 s of uniformly random set-points within every actuator's ctrlrange, redrawn each step."""
     m = scene_model()
     d = home_data(m)
-    low, high = m.actuator_ctrlrange.T
-    rng = np.random.default_rng(1234)
-    for _ in range(int(round(RANDOM_CONTROL_S / m.opt.timestep))):
-        d.ctrl[:] = rng.uniform(low, high)
-        mujoco.mj_step(m, d)
-    assert _warnings(d) == {}
-    for field in ("qpos", "qvel", "qacc", "act", "ctrl"):
-        assert np.isfinite(getattr(d, field)).all(), f"{field} is not finite"
+    assert_random_control_is_clean(m, d)
     # It did move: random set-points are not a no-op.
     home = home_data(m)
     arm = [m.jnt_qposadr[m.joint(n).id] for n in both_arms()]
@@ -453,7 +438,7 @@ def track_joint_targets(q: dict[str, float], names: list[str], duration: float, 
         u = min(1.0, (i + 1) / steps)
         d.ctrl[acts] = c0 + (0.5 - 0.5 * np.cos(np.pi * u)) * (c1 - c0)
         mujoco.mj_step(m, d)
-    assert _warnings(d) == {}
+    assert warnings_raised(d) == {}
     errors = []
     for side in SIDES:
         if any(n.startswith(f"pr2/{side}_") for n in names):
@@ -607,7 +592,7 @@ def grasp_lift_shake(close: float, shake: bool) -> GraspRun:
     lift_slip = dict(slip)
     if shake:
         run.play(plan["shake_t"], plan["shake_q"], grip=close, hold=0.3)
-    assert _warnings(d) == {}
+    assert warnings_raised(d) == {}
     return GraspRun(opening, lifted, lift_slip, slip, {o: s[1] - s[0] for o, s in span.items()})
 
 

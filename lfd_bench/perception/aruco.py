@@ -28,6 +28,8 @@ import mujoco
 import numpy as np
 from dm_control import mjcf
 
+from lfd_bench.sim.render import with_renderer
+
 DICTIONARY: int = cv2.aruco.DICT_4X4_50
 """The one dictionary used everywhere: 4x4 bits survive the few pixels a small object gets."""
 
@@ -288,17 +290,7 @@ def render_rgb(
     Pass a ``renderer`` to reuse it: creating one allocates a GL context and buffers, which costs
     more than a frame. A passed renderer must have been made for ``width`` x ``height``.
     """
-    if renderer is None:
-        renderer = mujoco.Renderer(model, height=height, width=width)
-        try:
-            return _render(renderer, data, camera)
-        finally:
-            renderer.close()
-    if (renderer.width, renderer.height) != (width, height):
-        raise ValueError(
-            f"renderer is {renderer.width}x{renderer.height}, asked for {width}x{height}"
-        )
-    return _render(renderer, data, camera)
+    return with_renderer(model, width, height, renderer, lambda r: _render(r, data, camera))
 
 
 def _render(renderer: mujoco.Renderer, data: mujoco.MjData, camera: str | int) -> np.ndarray:

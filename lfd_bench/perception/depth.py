@@ -37,6 +37,7 @@ from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
 from lfd_bench.geometry import Pose, quat_yaw, yaw_quat
+from lfd_bench.sim.render import with_renderer
 
 MAX_DEPTH_RANGE = 3.0
 """Points farther than this (m) are dropped: pixels that see nothing come back at the far clip
@@ -67,17 +68,7 @@ def render_depth(
     renderer's mode (RGB, depth or segmentation) is put back afterwards, so one renderer can serve
     ``render_rgb`` and ``render_depth`` in turn.
     """
-    if renderer is None:
-        renderer = mujoco.Renderer(model, height=height, width=width)
-        try:
-            return _render_depth(renderer, data, camera)
-        finally:
-            renderer.close()
-    if (renderer.width, renderer.height) != (width, height):
-        raise ValueError(
-            f"renderer is {renderer.width}x{renderer.height}, asked for {width}x{height}"
-        )
-    return _render_depth(renderer, data, camera)
+    return with_renderer(model, width, height, renderer, lambda r: _render_depth(r, data, camera))
 
 
 def _render_depth(renderer: mujoco.Renderer, data: mujoco.MjData, camera: str | int) -> np.ndarray:
