@@ -44,6 +44,16 @@ def _int_at_least(name: str, minimum: int):
 _seed = _int_at_least("--seed", 0)
 
 
+def _noise(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        value = float("nan")
+    if not (value >= 0.0 and value < float("inf")):
+        raise argparse.ArgumentTypeError(f"--position-noise must be a number >= 0, got {text!r}")
+    return value
+
+
 class _Parser(argparse.ArgumentParser):
     """argparse that exits 2 with one line (what is wrong, and where to get help)."""
 
@@ -93,7 +103,7 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument(
         "--perception", choices=("vision", "oracle"), help="default: the task's (vision)"
     )
-    s.add_argument("--position-noise", type=float, default=0.0, help="oracle noise std (m)")
+    s.add_argument("--position-noise", type=_noise, default=0.0, help="oracle noise std (m)")
     s.add_argument("--video", type=Path, help="write an .mp4 of trial 0")
     s.add_argument(
         "--plots", type=Path, help="write demonstrated-vs-generated trajectory PNGs here"
@@ -121,6 +131,7 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--baseline", type=Path, help="directory of <suite>.json baselines")
     s.add_argument("--workers", type=_int_at_least("--workers", 1), default=2)
     s.add_argument("--out", type=Path, help="run directory (default: a temporary one)")
+    s.add_argument("--resume", action="store_true", help="continue a check run kept in --out")
     s.add_argument(
         "--update",
         metavar="SUITE",
@@ -201,6 +212,15 @@ def _print_table(summary: dict[str, Any], suite: str) -> None:
             )
 
 
+def _sha256(path: Path) -> str:
+    """Identity of a skill file's contents, so a resumed run refuses a different skill."""
+    import hashlib
+
+    if not path.is_file():
+        raise InvalidArgumentError(f"--skill {path}: no such skill file")
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
 def _cmd_run(args: argparse.Namespace) -> int:
     from lfd_bench.harness.media import write_plots, write_video
     from lfd_bench.harness.pipeline import make_summary, prepare_task, summary_rows, trial_specs
@@ -211,15 +231,18 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
     task = get_task(args.task)
     get_learner(args.learner)
+    if args.position_noise and (args.perception or task.perception) != "oracle":
+        raise InvalidArgumentError("--position-noise applies to --perception oracle only")
     config = {
         "task": task.id,
         "learner": args.learner,
         "seed": args.seed,
         "perception": args.perception,
-        "skill": str(args.skill) if args.skill else None,
+        "position_noise": args.position_noise,
+        "skill_sha256": _sha256(args.skill) if args.skill else None,
     }
     store = TrialStore(args.out, config, args.resume)
-    prepared = prepare_task(task, [args.learner], args.seed, args.out, args.skill)
+    prepared = prepare_task(task, [args.learner], args.seed, args.out, args.skill, args.resume)
     specs = trial_specs(prepared, args.trials, args.seed, args.perception, args.position_noise)
     results = run_trials(specs, store, args.workers, desc=f"{task.id} / {args.learner}")
     summary = make_summary(
@@ -250,6 +273,8 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
     from lfd_bench.harness.pipeline import reproduce_suite, resolve_seed
     from lfd_bench.harness.suites import SUITES, get_suite
 
+    if args.resume and args.split == "fresh" and args.seed is None:
+        raise InvalidArgumentError("--resume --split fresh needs the --seed of the run to continue")
     suites = list(SUITES) if args.suite == "all" else [args.suite]
     for name in suites:
         suite = get_suite(name)
@@ -257,6 +282,7 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
         out = args.out / name if (args.out and len(suites) > 1) else args.out
         if out is None:
             out = _fresh_dir(Path("runs") / f"{name}-{args.split}-{seed}", args.resume)
+        args.run_dir = out  # for the interrupt message
         json_path = (
             args.json
             if len(suites) == 1 or args.json is None
@@ -288,7 +314,7 @@ def _cmd_check(args: argparse.Namespace) -> int:
         )
         print(f"wrote {path}")
         return 0
-    return run_check(args.baseline, args.workers, args.out)
+    return run_check(args.baseline, args.workers, args.out, args.resume)
 
 
 COMMANDS = {
@@ -308,8 +334,12 @@ def main(argv: list[str] | None = None) -> int:
     except LfdBenchError as exc:
         print(f"lfd-bench: error: {exc}", file=sys.stderr)
         return 2
+    except OSError as exc:  # an --out or --json path that cannot be written
+        where = f"{exc.filename}: " if exc.filename else ""
+        print(f"lfd-bench: error: {where}{exc.strerror or exc}", file=sys.stderr)
+        return 2
     except KeyboardInterrupt:
-        out = getattr(args, "out", None)
+        out = getattr(args, "run_dir", None) or getattr(args, "out", None)
         where = f"; finished trials are in {out}, continue with --resume" if out else ""
         print(f"lfd-bench: interrupted{where}", file=sys.stderr)
         return 130

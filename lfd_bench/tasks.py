@@ -178,6 +178,9 @@ def _parse_object(table: dict[str, Any], where: str) -> ObjectSpec:
     )
 
 
+PERCEPTION_MODES = ("vision", "oracle")
+
+
 def load_task_file(path: Path) -> TaskSpec:
     """Parse and validate one task file; raises :class:`InvalidTaskFileError` with the file name."""
     where = str(path)
@@ -187,8 +190,45 @@ def load_task_file(path: Path) -> TaskSpec:
         raise InvalidTaskFileError(f"{where}: cannot read task file ({exc})") from None
     except tomllib.TOMLDecodeError as exc:
         raise InvalidTaskFileError(f"{where}: malformed TOML ({exc})") from None
+    try:
+        spec = _task_from_toml(raw, where, Path(path))
+    except (TypeError, ValueError, AttributeError, IndexError, KeyError) as exc:
+        # A field of the wrong kind (a number where a table belongs, text where a number does).
+        raise InvalidTaskFileError(
+            f"{where}: malformed field ({type(exc).__name__}: {exc})"
+        ) from None
+    _check_references(spec, where)
+    return spec
+
+
+def _check_references(spec: TaskSpec, where: str) -> None:
+    """Names in the file must exist: the perception mode, the predicate and its parameters."""
+    import inspect
+
+    from lfd_bench.evaluation.success import get_predicate
+
+    if spec.perception not in PERCEPTION_MODES:
+        raise InvalidTaskFileError(
+            f"{where}: unknown perception {spec.perception!r}; valid: {', '.join(PERCEPTION_MODES)}"
+        )
+    try:
+        predicate = get_predicate(spec.success)
+    except UnknownNameError as exc:
+        raise InvalidTaskFileError(f"{where}: {exc}") from None
+    try:
+        inspect.signature(predicate).bind(None, **spec.success_params)
+    except TypeError as exc:
+        raise InvalidTaskFileError(
+            f"{where}: [success] params do not fit {spec.success}: {exc}"
+        ) from None
+    for obj in spec.objects:
+        if obj.marker is not None and obj.marker.size <= 0:
+            raise InvalidTaskFileError(f"{where}: object {obj.name!r} has a marker size <= 0")
+
+
+def _task_from_toml(raw: dict[str, Any], where: str, path: Path) -> TaskSpec:
     success = _require(raw, "success", dict, where)
-    perception = raw.get("perception", {})
+    perception = _require(raw, "perception", dict, where) if "perception" in raw else {}
     objects = tuple(_parse_object(o, where) for o in _require(raw, "objects", list, where))
     names = [o.name for o in objects]
     if len(set(names)) != len(names):
@@ -214,7 +254,7 @@ def load_task_file(path: Path) -> TaskSpec:
         perception=str(perception.get("default", "oracle")),
         paper=dict(raw.get("paper", {})),
         trials_paper=int(raw.get("paper", {}).get("trials", 10)),
-        source=Path(path),
+        source=path,
         changelog=tuple(raw.get("changelog", ())),
     )
 

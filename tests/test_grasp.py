@@ -95,7 +95,7 @@ class RecordingExecutor(Executor):
     """The executor, also recording the object's position in the TCP frame at every step."""
 
     def __init__(self, scene: Scene, obj: str) -> None:
-        super().__init__(scene, time_limit_s=1000.0)
+        super().__init__(scene)
         self.obj = obj
         self.rel: list[np.ndarray] = []
 

@@ -9,6 +9,9 @@ only the recording.
 
 from __future__ import annotations
 
+from dataclasses import replace
+
+import mujoco
 import numpy as np
 from scipy.spatial.transform import Rotation
 
@@ -17,6 +20,7 @@ from lfd_bench.demo.script import DemoScript, ScriptStep, ViaPoint
 from lfd_bench.demo.teaching import TeachingSession
 from lfd_bench.evaluation.success import evaluate_success
 from lfd_bench.geometry import Pose, object_frames, rotation_angle
+from lfd_bench.sim.executor import SETTLE_S
 from lfd_bench.sim.motion import minimum_jerk, slerp
 from lfd_bench.sim.placement import demo_placement
 from lfd_bench.sim.scene import Scene
@@ -117,19 +121,23 @@ class KinestheticHuman:
             else:
                 self._think(session, rest)
                 getattr(session, step.kind)(step.subskill)
-        ok, failure, metrics = evaluate_success(self.scene)
-        return session.finish(
-            self.scene.task.id,
-            DEMONSTRATOR,
-            self.script.version,
-            seed,
-            meta={
-                "speed": self.speed,
-                "task_success": ok,
-                "task_failure": failure,
-                "success_metrics": metrics,
-            },
-        )
+        demo = session.finish(self.scene.task.id, DEMONSTRATOR, self.script.version, seed)
+        ok, failure, metrics = self._judge()
+        meta = {
+            "speed": self.speed,
+            "task_success": ok,
+            "task_failure": failure,
+            "success_metrics": metrics,
+        }
+        return replace(demo, meta=meta)
+
+    def _judge(self) -> tuple[bool, str | None, dict[str, float]]:
+        """Did the person's demonstration do the task? Judged as a trial is: hand off the arm,
+        the arm holding its pose, after the scene settled."""
+        s = self.scene
+        s.data.ctrl[s.arm_act] = s.arm_q()
+        mujoco.mj_step(s.model, s.data, nstep=int(round(SETTLE_S / s.model.opt.timestep)))
+        return evaluate_success(s)
 
 
 def record_demonstration(scene: Scene, script: DemoScript, seed: int) -> Demonstration:

@@ -114,6 +114,8 @@ def _read_header(path: Path, files: Any) -> dict[str, Any]:
         header = json.loads(str(raw))
     except json.JSONDecodeError as exc:
         raise _fail(path, f"header is not JSON ({exc.msg})") from None
+    if not isinstance(header, dict):
+        raise _fail(path, "header is not a JSON object")
     required = (
         "format",
         "task",
@@ -165,17 +167,31 @@ def load_demonstration(path: str | Path) -> Demonstration:
         raise InvalidDemoFileError(f"{path}: no such demonstration file") from None
     except (OSError, ValueError, zipfile.BadZipFile, EOFError, KeyError) as exc:
         raise _fail(path, f"cannot read it ({type(exc).__name__}: {exc})") from None
+    _check_shapes(path, streams)
     try:
-        events = tuple(
-            Event(
-                float(e["t"]),
-                str(e["kind"]),
-                {k: v for k, v in e.items() if k not in ("t", "kind")},
-            )
-            for e in header["events"]
-        )
-    except (TypeError, KeyError, ValueError) as exc:
-        raise _fail(path, f"malformed event list ({exc})") from None
+        return _demonstration(header, streams)
+    except (TypeError, KeyError, ValueError, AttributeError) as exc:
+        raise _fail(path, f"malformed header ({type(exc).__name__}: {exc})") from None
+
+
+_POSE_WIDTH = 7
+"""Pose streams are (T, 7): position and (w, x, y, z) quaternion."""
+
+
+def _check_shapes(path: Path, streams: dict[str, Stream]) -> None:
+    """The widths the learners rely on: (T, joints) for joints, (T, 7) for poses."""
+    for name, s in streams.items():
+        if name.endswith("pose") and s.x.shape[1:] != (_POSE_WIDTH,):
+            raise _fail(path, f"stream {name!r} must be (T, 7) poses, got {s.x.shape}")
+        if name == "robot/qpos" and s.x.ndim != 2:
+            raise _fail(path, f"stream {name!r} must be (T, joints), got {s.x.shape}")
+
+
+def _demonstration(header: dict[str, Any], streams: dict[str, Stream]) -> Demonstration:
+    events = tuple(
+        Event(float(e["t"]), str(e["kind"]), {k: v for k, v in e.items() if k not in ("t", "kind")})
+        for e in header["events"]
+    )
     return Demonstration(
         task=str(header["task"]),
         demonstrator=str(header["demonstrator"]),

@@ -14,6 +14,7 @@ from typing import Any
 
 from lfd_bench._resources import data_dir
 from lfd_bench.exceptions import InvalidTaskFileError, UnknownNameError
+from lfd_bench.tasks import TaskSpec, get_task
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -138,8 +139,10 @@ def load_script(path: Path) -> DemoScript:
         )
     except KeyError as exc:
         raise InvalidTaskFileError(f"{where}: missing required field {exc}") from None
-    except TypeError as exc:
-        raise InvalidTaskFileError(f"{where}: bad [variability] field ({exc})") from None
+    except (TypeError, ValueError, AttributeError) as exc:
+        raise InvalidTaskFileError(
+            f"{where}: malformed field ({type(exc).__name__}: {exc})"
+        ) from None
 
 
 def script_for(task_id: str) -> DemoScript:
@@ -152,4 +155,20 @@ def script_for(task_id: str) -> DemoScript:
     script = load_script(path)
     if script.task != task_id:
         raise InvalidTaskFileError(f"{path}: script is for {script.task!r}, not {task_id!r}")
+    _check_names(script, get_task(task_id))
     return script
+
+
+def _check_names(script: DemoScript, task: TaskSpec) -> None:
+    """Frames, targets and sub-skills must be the task's, so a typo fails here, not at fit time."""
+    objects = [o.name for o in task.rigid_objects]
+    for step in script.steps:
+        if step.subskill not in task.subskills:
+            raise UnknownNameError(f"sub-skill in {script.source}", step.subskill, task.subskills)
+        if step.target is not None and step.target not in objects:
+            raise UnknownNameError(f"target in {script.source}", step.target, objects)
+        for via in step.via:
+            if via.frame not in (*objects, "world", "start"):
+                raise UnknownNameError(
+                    f"frame in {script.source}", via.frame, [*objects, "world", "start"]
+                )

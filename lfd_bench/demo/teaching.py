@@ -53,17 +53,13 @@ class _Recorder:
 class TeachingSession:
     """A kinesthetic teaching session on a scene, driven by a person (or a synthetic human)."""
 
-    BUTTONS = ("start_demo", "end_demo", "learn_dmp", "open_gripper", "close_gripper")
-
     def __init__(self, scene: Scene, rate_hz: float = 125.0) -> None:
         self.scene = scene
         self._events: list[Event] = []
         self._recording: str | None = None
         self._rec = _Recorder(1.0 / rate_hz)
-        m, d = scene.model, scene.data
-        self._kv_over_kp = (
-            -m.actuator_biasprm[scene.arm_act, 2] / m.actuator_gainprm[scene.arm_act, 0]
-        )
+        d = scene.data
+        self._last: str | None = None
         self._hand_to_base()
         d.eq_active[scene.hand_weld] = 1
         self._objects = [o.name for o in scene.task.rigid_objects]
@@ -93,7 +89,7 @@ class TeachingSession:
         # Free-drive: the servo set-point follows the arm, so the servo only adds residual damping.
         qd = d.qvel[s.arm_dof]
         d.ctrl[s.arm_act] = (
-            d.qpos[s.arm_qpos] + (1 - FREE_DRIVE_RESIDUAL_DAMPING) * self._kv_over_kp * qd
+            d.qpos[s.arm_qpos] + (1 - FREE_DRIVE_RESIDUAL_DAMPING) * s.servo_lag * qd
         )
         mujoco.mj_step(m, d)
         self._rec.maybe_sample(d.time, self._sample)
@@ -129,6 +125,8 @@ class TeachingSession:
 
     def learn_dmp(self) -> None:
         """Learn DMP: add the last recorded sub-skill to the task's skill library."""
+        if self._last is None:
+            raise RuntimeError("Learn DMP pressed before any demonstration was recorded")
         self._press("learn_dmp", subskill=self._last)
 
     def close_gripper(self, subskill: str) -> None:

@@ -128,5 +128,6 @@ def get_predicate(name: str) -> Predicate:
 def evaluate_success(scene: Scene) -> Outcome:
     """Judge the scene's current state with its task's predicate and parameters."""
     task = scene.task
+    mujoco.mj_forward(scene.model, scene.data)  # positions of sites and geoms for this qpos
     params: dict[str, Any] = dict(task.success_params)
     return get_predicate(task.success)(scene, **params)

@@ -61,4 +61,4 @@ class CodeFreeInterface:
         if self.plan is None:
             raise RuntimeError("press Preview before Run")
         self.clicks.append("run")
-        return Executor(self.scene, self.scene.task.time_limit_s).run(self.plan)
+        return Executor(self.scene).run(self.plan)

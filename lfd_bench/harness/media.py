@@ -17,7 +17,7 @@ import numpy as np  # noqa: E402
 
 from lfd_bench.harness.pipeline import Prepared  # noqa: E402
 from lfd_bench.harness.trial import TrialSpec, run_trial  # noqa: E402
-from lfd_bench.learners.movement_primitive import DiscreteDMP  # noqa: E402
+from lfd_bench.learners.base import get_learner  # noqa: E402
 from lfd_bench.learners.taught_steps import MotionStep, taught_steps  # noqa: E402
 from lfd_bench.planning.ik import arm_ik  # noqa: E402
 from lfd_bench.sim.executor import TRACE_HZ  # noqa: E402
@@ -60,22 +60,29 @@ def write_plots(prepared: Prepared, spec: TrialSpec, out_dir: Path) -> list[Path
     out_dir.mkdir(parents=True, exist_ok=True)
     task = prepared.task
     steps = [s for s in taught_steps(prepared.demo, task) if isinstance(s, MotionStep)]
+    skill = get_learner(spec.learner).skill_from_dict(prepared.skills[spec.learner], task)
+    # The learner's own primitives (a DMP library has one per taught motion); others: none.
+    primitives = [e.dmp for e in getattr(skill, "entries", ()) if hasattr(e, "dmp")]
+    if len(primitives) != len(steps):
+        primitives = [None] * len(steps)
     fig6, axes = plt.subplots(3, 1, figsize=(9, 7), sharex=True)
     fig7 = plt.figure(figsize=(7, 6))
     ax3 = fig7.add_subplot(projection="3d")
     offset = 0.0
-    for k, step in enumerate(steps):
+    for k, (step, dmp) in enumerate(zip(steps, primitives, strict=True)):
         demo_xyz = _tcp_path(task.robot, step.q)
-        dmp = DiscreteDMP.fit(step.t, step.q)
-        t_gen, q_gen, _ = dmp.rollout(dt=step.t[1] - step.t[0])
-        gen_xyz = _tcp_path(task.robot, q_gen)
-        td, tg = step.t[::4] + offset, t_gen[::4] + offset
+        td = step.t[::4] + offset
         for i, name in enumerate("xyz"):
             axes[i].plot(td, demo_xyz[:, i], "r-", label="demonstration" if k == 0 else None)
-            axes[i].plot(tg, gen_xyz[:, i], "b--", label="DMP" if k == 0 else None)
             axes[i].set_ylabel(f"{name} (m)")
         ax3.plot(*demo_xyz.T, "r-", label="demonstration" if k == 0 else None)
-        ax3.plot(*gen_xyz.T, "b--", label="DMP" if k == 0 else None)
+        if dmp is not None:  # the learnt primitive replayed with the demonstration's start/goal
+            t_gen, q_gen, _ = dmp.rollout(dt=step.t[1] - step.t[0])
+            gen_xyz = _tcp_path(task.robot, q_gen)
+            tg = t_gen[::4] + offset
+            for i in range(3):
+                axes[i].plot(tg, gen_xyz[:, i], "b--", label=spec.learner if k == 0 else None)
+            ax3.plot(*gen_xyz.T, "b--", label=spec.learner if k == 0 else None)
         offset = td[-1] + 0.5
     result, trace = run_trial(spec, keep_trace=True)
     if trace is not None and trace.tcp:

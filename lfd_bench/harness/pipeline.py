@@ -53,10 +53,16 @@ def prepare_task(
     demo_seed: int,
     out_dir: Path,
     skill_file: Path | None = None,
+    reuse: bool = False,
 ) -> Prepared:
-    """Demonstrate once (or reuse the run's demonstration) and fit each learner on it."""
+    """Demonstrate once and fit each learner on it.
+
+    With ``reuse`` (a resumed run) the run's own demonstration and skills are read back instead,
+    so the remaining trials use exactly what the first ones did; a fresh run records anew and
+    overwrites any leftovers of a run that died before its first trial.
+    """
     demo_path = out_dir / "demos" / f"{_safe(task.id)}.npz"
-    if demo_path.is_file():
+    if reuse and demo_path.is_file():
         demo = load_demonstration(demo_path)
     else:
         demo = record_demo(task, demo_seed)
@@ -64,13 +70,13 @@ def prepare_task(
     skills = {}
     for name in learners:
         path = out_dir / "skills" / f"{_safe(task.id)}.{name}.json"
-        if skill_file is not None:
-            skill = load_skill(skill_file, name, task)
-            save_skill(skill, name, task, path)
-        elif path.is_file():
+        if reuse and path.is_file():
             skill = load_skill(path, name, task)
         else:
-            skill = get_learner(name).fit([demo], task)
+            fresh = skill_file is None
+            skill = (
+                get_learner(name).fit([demo], task) if fresh else load_skill(skill_file, name, task)
+            )
             save_skill(skill, name, task, path)
         skills[name] = skill.to_dict()
     return Prepared(task, demo, skills)
@@ -185,7 +191,7 @@ def reproduce_suite(
         "trials": trials,
     }
     store = TrialStore(out_dir, config, resume)
-    prepared = [prepare_task(t, list(suite.learners), master, out_dir) for t in tasks]
+    prepared = [prepare_task(t, list(suite.learners), master, out_dir, reuse=resume) for t in tasks]
     specs = [
         s
         for p in prepared

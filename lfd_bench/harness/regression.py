@@ -28,7 +28,9 @@ def baseline_files(directory: Path | None) -> list[Path]:
     return files
 
 
-def run_check(directory: Path | None, workers: int, out: Path | None = None) -> int:
+def run_check(
+    directory: Path | None, workers: int, out: Path | None = None, resume: bool = False
+) -> int:
     """Returns the exit code: 0 when no suite regressed, 1 otherwise."""
     ok = True
     for path in baseline_files(directory):
@@ -47,7 +49,7 @@ def run_check(directory: Path | None, workers: int, out: Path | None = None) -> 
                 seed=baseline["seed"],
                 split="paper",
                 workers=workers,
-                resume=out is not None,
+                resume=resume,
             )
         report = compare_with_baseline(summary["results"], baseline)
         print(f"{baseline['suite']} against {path}:")

@@ -12,9 +12,11 @@ import multiprocessing
 import traceback
 from collections.abc import Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures.process import BrokenProcessPool
 
 from tqdm import tqdm
 
+from lfd_bench.exceptions import LfdBenchError
 from lfd_bench.harness.results import TrialResult
 from lfd_bench.harness.store import TrialStore
 from lfd_bench.harness.trial import TrialSpec, run_trial_worker
@@ -85,6 +87,12 @@ def run_trials(
                         finished.append(result)
                         bar.update(1)
                         _postfix(bar, finished)
+                except BrokenProcessPool:
+                    # A worker killed from outside (out of memory, a signal): keep what finished.
+                    raise LfdBenchError(
+                        "a worker process died (out of memory or killed); finished trials are "
+                        "kept, continue with --resume"
+                    ) from None
                 except BaseException:
                     for f in futures:
                         f.cancel()

@@ -1,10 +1,10 @@
 """The run directory: ``run.json``, ``trials.jsonl`` written as trials finish, ``summary.json``.
 
 Trials can take minutes each, so a run must survive being killed: every finished trial is one JSON
-line that is flushed and fsynced before the next starts, and ``--resume`` picks the run up where it
-stopped. The store never overwrites results: reusing a directory needs ``--resume``, and resuming
-is refused when the configuration that decides the results has changed, since mixing two
-configurations in one table would be silently wrong.
+line that is flushed and fsynced before the next one is reported, and ``--resume`` picks the run
+up where it stopped. The store never overwrites results: reusing a directory needs ``--resume``,
+and resuming is refused when the configuration that decides the results has changed, since
+mixing two configurations in one table would be silently wrong.
 """
 
 from __future__ import annotations
@@ -37,6 +37,8 @@ RESULT_CONFIG_KEYS: tuple[str, ...] = (
     "seed",
     "split",
     "perception",
+    "position_noise",
+    "skill_sha256",
     "demos",
 )
 

@@ -87,7 +87,7 @@ def run_trial(
     step_rate = _process_step_rate(spec.task)
     start = time.perf_counter()
     prepare(scene, spec.seed)
-    steps = int(round(0.3 / scene.model.opt.timestep))  # the settling in reset
+    steps = scene.settle_steps  # reset() settles the placed scene
     metrics: dict[str, float] = {}
     failure: str | None = None
     success = False
@@ -108,7 +108,7 @@ def run_trial(
             raise PlanningError(
                 f"plan takes {plan.duration:.0f} s, over the {task.time_limit_s:.0f} s limit"
             )
-        trace = Executor(scene, task.time_limit_s, on_sample).run(plan)
+        trace = Executor(scene, on_sample).run(plan)
         steps += trace.sim_steps
         metrics["execution_time_s"] = trace.execution_s
         success, failure, outcome = evaluate_success(scene)

@@ -26,12 +26,15 @@ from lfd_bench.exceptions import InvalidDemoFileError, UnknownNameError
 from lfd_bench.geometry import Pose
 from lfd_bench.learners.base import PlanningContext, register
 from lfd_bench.learners.movement_primitive import DiscreteDMP, DMPConfig
-from lfd_bench.learners.taught_steps import GripperStep, MotionStep, taught_steps
+from lfd_bench.learners.taught_steps import (
+    GripperStep,
+    MotionStep,
+    gripper_command,
+    taught_steps,
+)
 from lfd_bench.planning.goals import demo_frame, joint_goal, relative_pose
 from lfd_bench.planning.plan import ArmSegment, GripperSegment, Plan, Segment, chain
 from lfd_bench.tasks import TaskSpec
-
-GRIPPER_COMMAND = {"open_gripper": 0.0, "close_gripper": 1.0}
 
 
 @dataclass(frozen=True)
@@ -163,7 +166,9 @@ class DMPLearner:
         for k, first in enumerate(per_demo[0]):
             if isinstance(first, GripperStep):
                 entries.append(
-                    GripperAction(first.subskill, GRIPPER_COMMAND[first.command], first.duration)
+                    GripperAction(
+                        first.subskill, gripper_command(task, first.command), first.duration
+                    )
                 )
                 continue
             spans = [steps[k] for steps in per_demo]

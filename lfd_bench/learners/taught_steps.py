@@ -13,8 +13,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from lfd_bench.demo.record import Demonstration
+from lfd_bench.demo.teaching import GRIPPER_MOTION_S
 from lfd_bench.exceptions import InvalidDemoFileError
 from lfd_bench.geometry import Pose
+from lfd_bench.sim.robots import get_robot
 from lfd_bench.tasks import TaskSpec
 
 
@@ -29,6 +31,12 @@ class MotionStep:
     """(N, 7) TCP poses."""
     target_pose: Pose | None
     """Where the reference object was when the person began (what the camera saw)."""
+
+
+def gripper_command(task: TaskSpec, kind: str) -> float:
+    """The robot's gripper set-point for an Open/Close Gripper press."""
+    robot = get_robot(task.robot)
+    return {"open_gripper": robot.gripper_open, "close_gripper": robot.gripper_closed}[kind]
 
 
 @dataclass(frozen=True)
@@ -82,7 +90,8 @@ def taught_steps(demo: Demonstration, task: TaskSpec) -> list[TaughtStep]:
             open_start = None
         elif e.kind in ("open_gripper", "close_gripper"):
             nxt = events[i + 1].t if i + 1 < len(events) else demo.duration
-            steps.append(GripperStep(str(e.info.get("subskill")), e.kind, min(1.0, nxt - e.t)))
+            duration = min(GRIPPER_MOTION_S, nxt - e.t)
+            steps.append(GripperStep(str(e.info.get("subskill")), e.kind, duration))
     if not any(isinstance(s, MotionStep) for s in steps):
         raise InvalidDemoFileError(f"{demo.task}: demonstration has no Start/End Demo segments")
     return steps

@@ -20,8 +20,12 @@ from lfd_bench.demo.record import Demonstration
 from lfd_bench.exceptions import InvalidDemoFileError
 from lfd_bench.geometry import Pose
 from lfd_bench.learners.base import PlanningContext, register
-from lfd_bench.learners.dmp import GRIPPER_COMMAND
-from lfd_bench.learners.taught_steps import GripperStep, MotionStep, taught_steps
+from lfd_bench.learners.taught_steps import (
+    GripperStep,
+    MotionStep,
+    gripper_command,
+    taught_steps,
+)
 from lfd_bench.planning.plan import ArmSegment, GripperSegment, Plan, Segment, chain
 from lfd_bench.sim.motion import min_jerk_joint_path
 from lfd_bench.tasks import TaskSpec
@@ -89,7 +93,7 @@ class WaypointReplayLearner:
                     {
                         "kind": "gripper",
                         "subskill": s.subskill,
-                        "command": GRIPPER_COMMAND[s.command],
+                        "command": gripper_command(task, s.command),
                         "duration": s.duration,
                     }
                 )

@@ -33,12 +33,8 @@ class Trace:
     t: list[float] = field(default_factory=list)
     tcp: list[np.ndarray] = field(default_factory=list)
     q: list[np.ndarray] = field(default_factory=list)
-    segment_end_t: list[float] = field(default_factory=list)
     sim_steps: int = 0
     execution_s: float = 0.0
-
-    def arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        return np.asarray(self.t), np.asarray(self.tcp), np.asarray(self.q)
 
 
 _DIVERGENCE = (
@@ -59,19 +55,12 @@ def _check_stable(scene: Scene) -> None:
 class Executor:
     """Runs plans on a scene; one executor per scene."""
 
-    def __init__(
-        self, scene: Scene, time_limit_s: float, on_sample: Callable[[Scene], None] | None = None
-    ) -> None:
+    def __init__(self, scene: Scene, on_sample: Callable[[Scene], None] | None = None) -> None:
         self.scene = scene
         self.on_sample = on_sample
         """Called at every trace sample (25 Hz): video recording hooks in here."""
-        self.time_limit_s = time_limit_s
         self.dt = scene.model.opt.timestep
         self._trace_every = max(1, int(round(1.0 / (TRACE_HZ * self.dt))))
-        m = scene.model
-        self._kv_over_kp = (
-            -m.actuator_biasprm[scene.arm_act, 2] / m.actuator_gainprm[scene.arm_act, 0]
-        )
 
     def _setpoints(self, segment: ArmSegment, n: int) -> np.ndarray:
         """Servo set-points for each physics step of a segment, velocity feed-forward included."""
@@ -80,7 +69,7 @@ class Executor:
         cols = range(segment.q.shape[1])
         q = np.stack([np.interp(t, segment.t, segment.q[:, j]) for j in cols], axis=1)
         v = np.stack([np.interp(t, segment.t, qd[:, j]) for j in cols], axis=1)
-        return q + self._kv_over_kp * v
+        return q + self.scene.servo_lag * v
 
     def _step(self, trace: Trace) -> None:
         s = self.scene
@@ -111,9 +100,6 @@ class Executor:
                 s.data.ctrl[s.arm_act] = hold
                 for _ in range(n):
                     self._step(trace)
-            trace.segment_end_t.append(float(s.data.time) - start)
-            if s.data.time - start > self.time_limit_s:
-                break
         trace.execution_s = float(s.data.time) - start
         s.data.ctrl[s.arm_act] = hold  # settle at the last set-point, without feed-forward
         for _ in range(int(round(SETTLE_S / self.dt))):

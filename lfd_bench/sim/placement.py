@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from lfd_bench.exceptions import InvalidTaskFileError
 from lfd_bench.geometry import Pose, yaw_quat
 from lfd_bench.tasks import ObjectSpec, TaskSpec
 
@@ -39,8 +40,10 @@ def sample_placement(task: TaskSpec, rng: np.random.Generator) -> Placement:
             pose = _draw(obj, rng)
             if not _overlaps(pose, obj, placed):
                 break
-        else:  # pragma: no cover - a task file whose ranges cannot be satisfied
-            raise RuntimeError(f"{task.id}: cannot place {obj.name!r} without overlap")
+        else:  # a task file whose ranges cannot be satisfied
+            raise InvalidTaskFileError(
+                f"{task.source}: cannot place {obj.name!r} without overlap in {_MAX_DRAWS} draws"
+            )
         placed.append((pose, obj))
         out[obj.name] = pose
     return out
@@ -68,7 +71,7 @@ def particle_lattice(
             if np.hypot(ix, iy) <= inner_radius - radius:
                 ring.append((ix, iy))
     if not ring:
-        raise ValueError("particles do not fit in the container")
+        raise InvalidTaskFileError("particles do not fit in the container they fill")
     points = []
     layer = 0
     while len(points) < count:

@@ -23,6 +23,8 @@ from lfd_bench.sim.robots import RobotSpec, get_robot
 from lfd_bench.tasks import ObjectSpec, TaskSpec
 
 HAND_WELD = "human_hand_weld"
+SETTLE_S = 0.3
+"""Seconds a freshly placed scene runs before a trial starts, so nothing starts in penetration."""
 
 
 def _load(kind: str, stem: str) -> mjcf.RootElement:
@@ -175,9 +177,19 @@ class Scene:
             if obj.is_particles:
                 self._fill(obj, placement[obj.fill], rng)
         mujoco.mj_forward(self.model, self.data)
-        settle_steps = int(0.3 / self.model.opt.timestep)
-        mujoco.mj_step(self.model, self.data, nstep=settle_steps)
+        mujoco.mj_step(self.model, self.data, nstep=self.settle_steps)
         self.data.time = 0.0
+
+    @property
+    def settle_steps(self) -> int:
+        return int(round(SETTLE_S / self.model.opt.timestep))
+
+    @property
+    def servo_lag(self) -> np.ndarray:
+        """kv / kp of each arm servo (s): how far behind a PD servo trails a moving set-point,
+        and so the velocity feed-forward that cancels it."""
+        m = self.model
+        return -m.actuator_biasprm[self.arm_act, 2] / m.actuator_gainprm[self.arm_act, 0]
 
     def _fill(self, obj: ObjectSpec, container_pose: Pose, rng: np.random.Generator) -> None:
         m = self.model
