@@ -212,6 +212,12 @@ def _print_table(summary: dict[str, Any], suite: str) -> None:
             )
 
 
+def _check_json_target(path: Path | None) -> None:
+    """Refuse a --json path that cannot take a file before any trial runs (not after)."""
+    if path is not None and path.is_dir():
+        raise InvalidArgumentError(f"--json {path} is a directory; give a file path")
+
+
 def _sha256(path: Path) -> str:
     """Identity of a skill file's contents, so a resumed run refuses a different skill."""
     import hashlib
@@ -231,6 +237,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
     task = get_task(args.task)
     get_learner(args.learner)
+    _check_json_target(args.json)
     if args.position_noise and (args.perception or task.perception) != "oracle":
         raise InvalidArgumentError("--position-noise applies to --perception oracle only")
     config = {
@@ -273,6 +280,7 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
     from lfd_bench.harness.pipeline import reproduce_suite, resolve_seed
     from lfd_bench.harness.suites import SUITES, get_suite
 
+    _check_json_target(args.json)
     if args.resume and args.split == "fresh" and args.seed is None:
         raise InvalidArgumentError("--resume --split fresh needs the --seed of the run to continue")
     suites = list(SUITES) if args.suite == "all" else [args.suite]

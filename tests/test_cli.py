@@ -24,7 +24,16 @@ def cli(*args: str, cwd=None) -> subprocess.CompletedProcess:
 def assert_one_line_error(proc: subprocess.CompletedProcess, *needles: str) -> None:
     assert proc.returncode == 2, proc.stderr
     assert "Traceback" not in proc.stderr
-    lines = [line for line in proc.stderr.splitlines() if "GLFW" not in line and "warn" not in line]
+    lines = [
+        line
+        for line in proc.stderr.replace("\r", "\n").splitlines()
+        if line.strip()
+        and "GLFW" not in line
+        and "warn" not in line
+        and "trial/s" not in line
+        and "s/trial" not in line
+        and "%|" not in line
+    ]
     assert len(lines) == 1, proc.stderr
     for needle in needles:
         assert needle in lines[0], lines[0]
@@ -128,3 +137,30 @@ def test_run_writes_results_and_refuses_to_overwrite(tmp_path):
     again = cli("run", PICK, "--learner", "dmp", "--trials", "2", "--out", "r", cwd=tmp_path)
     assert_one_line_error(again, "--resume")
     assert (tmp_path / "r" / "trials.jsonl").read_text() == trials
+
+
+def test_noise_needs_oracle_and_a_directory_is_no_json_file(tmp_path):
+    assert_one_line_error(
+        cli(
+            "run", PICK, "--learner", "dmp", "--position-noise", "0.01", "--out", "r", cwd=tmp_path
+        ),
+        "--perception oracle",
+    )
+    (tmp_path / "adir").mkdir()
+    proc = cli(
+        "run",
+        PICK,
+        "--learner",
+        "waypoint-replay",
+        "--trials",
+        "1",
+        "--perception",
+        "oracle",
+        "--out",
+        "r2",
+        "--json",
+        "adir",
+        cwd=tmp_path,
+    )
+    assert_one_line_error(proc, "--json adir is a directory")  # refused before any trial runs
+    assert not (tmp_path / "r2").exists()

@@ -114,3 +114,20 @@ def test_truncated_file(pick_prepared, tmp_path):
     with pytest.raises(InvalidDemoFileError, match="cannot read"):
         load_demonstration(bad)
     assert not zipfile.is_zipfile(bad) or True
+
+
+def test_header_fields_of_the_wrong_kind(pick_prepared, tmp_path):
+    src = pick_prepared.demo.save(tmp_path / "ok.npz")
+    bad = tmp_path / "bad.npz"
+    _rewrite(
+        src,
+        bad,
+        lambda a: a.__setitem__(
+            "header", np.array(json.dumps({**json.loads(str(a["header"])), "seed": "abc"}))
+        ),
+    )
+    with pytest.raises(InvalidDemoFileError, match="malformed header"):
+        load_demonstration(bad)
+    _rewrite(src, bad, lambda a: a.__setitem__("robot/tcp_pose:x", a["robot/tcp_pose:x"][:, :3]))
+    with pytest.raises(InvalidDemoFileError, match=r"must be \(T, 7\) poses"):
+        load_demonstration(bad)

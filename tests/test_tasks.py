@@ -100,3 +100,37 @@ def test_broken_demonstrator_script(tmp_path):
     path.write_text(text.replace("duration = 3.5, ", ""))
     with pytest.raises(InvalidTaskFileError, match="via point misses"):
         load_script(path)
+
+
+@pytest.mark.parametrize(
+    "old, new, message",
+    [
+        ("marker = { id = 1, size = 0.03 }", "marker = 3", "malformed field"),
+        ('default = "vision"', 'default = "lidar"', "unknown perception 'lidar'"),
+        (
+            'predicate = "object_in_container_released"',
+            'predicate = "nope"',
+            "unknown success predicate",
+        ),
+        ("max_speed = 0.02, ", "", "params do not fit"),
+    ],
+)
+def test_wrong_kinds_and_names_in_task_files(tmp_path, old, new, message):
+    text = (data_dir("tasks") / f"{PICK}.toml").read_text()
+    assert old in text
+    path = tmp_path / "t.toml"
+    path.write_text(text.replace(old, new, 1))
+    with pytest.raises(InvalidTaskFileError, match=message):
+        load_task_file(path)
+
+
+def test_script_names_are_checked_against_the_task(tmp_path, monkeypatch):
+    import lfd_bench.demo.script as script_module
+
+    src = data_dir("scripted_demos")
+    (tmp_path / "kinesthetic").mkdir()
+    text = (src / f"{PICK}.toml").read_text().replace('target = "box"', 'target = "crate"')
+    (tmp_path / "kinesthetic" / "pick-place-block-v1.toml").write_text(text)
+    monkeypatch.setattr(script_module, "data_dir", lambda name: tmp_path)
+    with pytest.raises(UnknownNameError, match="crate.*block, box"):
+        script_for(PICK)
