@@ -118,12 +118,22 @@ def _overhead(group: list[TrialResult]) -> float | None:
     return float(np.mean(ratios)) if ratios else None
 
 
+def paper_numbers(task: TaskSpec, learner: str) -> dict[str, Any]:
+    """What the paper reported for this learner: its own system's numbers (``[paper]``), a
+    baseline's (``[paper.baselines.<learner>]``), or nothing for a learner it never ran."""
+    own = {k: v for k, v in task.paper.items() if k not in ("baselines", "learner")}
+    if learner == task.paper.get("learner"):
+        return own
+    return dict(task.paper.get("baselines", {}).get(learner, {}))
+
+
 def summary_rows(prepared: list[Prepared], results: list[TrialResult]) -> list[dict[str, Any]]:
     """One row per (task, learner), with the task's teaching metrics and the harness overhead."""
     by_task = {p.task.id: p for p in prepared}
     paper = {t: p.task.paper for t, p in by_task.items()}
     rows = summarize(sorted(results, key=lambda r: (r.task, r.learner, r.trial)), paper)
     for row in rows:
+        row["paper"] = paper_numbers(by_task[row["task"]].task, row["learner"])
         demo = by_task[row["task"]].demo
         row["metrics"].update(teaching_metrics(demo))
         group = [r for r in results if r.task == row["task"] and r.learner == row["learner"]]
