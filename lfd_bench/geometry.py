@@ -96,3 +96,23 @@ def object_frames(pose: Pose, yaw_symmetry: int) -> list[Pose]:
         pose @ Pose(np.zeros(3), yaw_quat(2 * np.pi * k / yaw_symmetry))
         for k in range(yaw_symmetry)
     ]
+
+
+def pose_stream(value: object, name: str, length: int | None = None) -> np.ndarray:
+    """A validated copy of a (T, 7) pose stream with unit quaternions.
+
+    Streams come from trackers and files, so they are checked once where they enter: shape,
+    finiteness, no zero quaternion; quaternions are renormalised (trackers drift off unit norm).
+    Raises ``ValueError`` naming the stream.
+    """
+    arr = np.array(value, dtype=float)
+    if arr.ndim != 2 or arr.shape[1] != 7 or (length is not None and arr.shape[0] != length):
+        want = f"({length}, 7)" if length is not None else "(T, 7)"
+        raise ValueError(f"{name} must be a {want} pose stream, got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} has non-finite entries")
+    norms = np.linalg.norm(arr[:, 3:], axis=1, keepdims=True)
+    if np.any(norms < 1e-9):
+        raise ValueError(f"{name} has a zero quaternion")
+    arr[:, 3:] /= norms
+    return arr

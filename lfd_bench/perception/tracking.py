@@ -61,6 +61,8 @@ import numpy as np
 from scipy.signal import lfilter
 from scipy.spatial import cKDTree
 
+from lfd_bench.geometry import pose_stream
+
 __all__ = [
     "TrackerConfig",
     "TrackingResult",
@@ -274,19 +276,6 @@ def _rotations(quat: np.ndarray) -> np.ndarray:
     )
 
 
-def _pose_stream(value: np.ndarray, name: str) -> np.ndarray:
-    arr = np.array(value, dtype=float)
-    if arr.ndim != 2 or arr.shape[1] != 7:
-        raise ValueError(f"{name} must be a (T, 7) pose stream, got shape {arr.shape}")
-    if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name} has non-finite entries")
-    norms = np.linalg.norm(arr[:, 3:], axis=1, keepdims=True)
-    if np.any(norms < 1e-9):
-        raise ValueError(f"{name} has a zero quaternion")
-    arr[:, 3:] /= norms
-    return arr
-
-
 def _gaussian(rng: np.random.Generator, shape: tuple[int, ...], rms: float) -> np.ndarray:
     """3-vectors (last axis) whose error magnitude has RMS ``rms``."""
     return rng.normal(0.0, rms / math.sqrt(3.0), size=(*shape, 3))
@@ -348,7 +337,7 @@ def occlusion_fraction(
     ``hand_radius`` is one radius or one per sphere (H,). ``object_poses`` is (T, 7),
     ``extent`` the box's full size (3,) and ``camera_pos`` the camera's world position (3,).
     """
-    poses = _pose_stream(object_poses, "object_poses")
+    poses = pose_stream(object_poses, "object_poses")
     centres = np.asarray(hand_centres, dtype=float)
     if centres.ndim == 2:
         centres = centres[:, None, :]
@@ -563,7 +552,7 @@ def track_objects(
         raise ValueError(f"unknown objects {sorted(unknown)}; tracked: {', '.join(names)}")
     if set(extents) < set(names):
         raise ValueError(f"extents missing for {sorted(set(names) - set(extents))}")
-    streams = {k: _pose_stream(true_poses[k], f"true_poses[{k!r}]") for k in names}
+    streams = {k: pose_stream(true_poses[k], f"true_poses[{k!r}]") for k in names}
     lengths = {v.shape[0] for v in streams.values()}
     if len(lengths) > 1:
         raise ValueError(f"all pose streams must have the same length, got {sorted(lengths)}")
@@ -625,7 +614,7 @@ def track_wrists(
     corrected: dict[str, np.ndarray] = {}
     arms = sorted(true_wrists)
     for arm, child in zip(arms, rng.spawn(len(arms)), strict=True):
-        truth = _pose_stream(true_wrists[arm], f"true_wrists[{arm!r}]")
+        truth = pose_stream(true_wrists[arm], f"true_wrists[{arm!r}]")
         n = truth.shape[0]
         dp = _gaussian(child, (n,), cfg.wrist_position_noise)
         dr = _gaussian(child, (n,), cfg.wrist_rotation_noise)
@@ -678,7 +667,7 @@ def box_surface_distance(
     then tracker error shows in contact detection as it would on the real system.
     """
     pts = _points(points, "points")
-    poses = _pose_stream(object_poses, "object_poses")
+    poses = pose_stream(object_poses, "object_poses")
     if poses.shape[0] != pts.shape[0]:
         raise ValueError(f"object_poses has {poses.shape[0]} frames, points {pts.shape[0]}")
     half = np.asarray(extent, dtype=float).reshape(3) / 2.0

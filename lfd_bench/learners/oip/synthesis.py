@@ -37,7 +37,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from lfd_bench.geometry import Pose, rotation_angle
+from lfd_bench.geometry import Pose, pose_stream, rotation_angle
 from lfd_bench.learners.oip.program import (
     ARMS,
     Action,
@@ -94,8 +94,8 @@ class ObservedDemo:
             raise ValueError(
                 f"wrist arms must be among {', '.join(ARMS)}, got {sorted(self.wrist)}"
             )
-        objects = {k: _pose_stream(v, f"objects[{k!r}]", n) for k, v in self.objects.items()}
-        wrist = {k: _pose_stream(v, f"wrist[{k!r}]", n) for k, v in self.wrist.items()}
+        objects = {k: pose_stream(v, f"objects[{k!r}]", n) for k, v in self.objects.items()}
+        wrist = {k: pose_stream(v, f"wrist[{k!r}]", n) for k, v in self.wrist.items()}
         if set(self.object_extents) != set(objects):
             raise ValueError("object_extents must name exactly the objects")
         extents = {
@@ -133,17 +133,6 @@ def _array(value: object, name: str, shape: tuple[int | None, ...]) -> np.ndarra
     if np.any(np.isnan(arr)) or np.any(np.isneginf(arr)):
         raise ValueError(f"{name} has NaN or -inf entries")
     return arr.copy()
-
-
-def _pose_stream(value: object, name: str, n: int) -> np.ndarray:
-    arr = _array(value, name, (n, 7))
-    if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name} has non-finite entries")
-    norms = np.linalg.norm(arr[:, 3:], axis=1, keepdims=True)
-    if np.any(norms < 1e-9):
-        raise ValueError(f"{name} has a zero quaternion")
-    arr[:, 3:] /= norms
-    return arr
 
 
 def _per_hand(
