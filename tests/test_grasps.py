@@ -22,10 +22,7 @@ from lfd_bench.planning.grasps import (
     PINCH_SITE_IN_TOOL,
     GraspCandidates,
     GripperGeometry,
-    SurfaceCloud,
-    box_cloud,
     closing_flip,
-    cylinder_cloud,
     grasp_candidates,
     is_radially_symmetric,
     pre_grasp,
@@ -36,6 +33,7 @@ from lfd_bench.planning.grasps import (
     surface_cloud,
     to_pinch_site,
 )
+from lfd_bench.sim.geom_surface import SurfaceCloud, box_cloud, cylinder_cloud
 
 GRIPPER = GripperGeometry()
 BOX = box_cloud([0.03, 0.06, 0.05])

@@ -37,6 +37,7 @@ from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
 from lfd_bench.geometry import Pose, quat_yaw, yaw_quat
+from lfd_bench.sim.geom_surface import body_geoms, placed_geom_cloud
 from lfd_bench.sim.render import with_renderer
 
 MAX_DEPTH_RANGE = 3.0
@@ -287,93 +288,6 @@ def same_shape(a: ObjectModel, b: ObjectModel, tolerance: float = 0.002) -> bool
     )
 
 
-def _circle(radius: float, spacing: float) -> np.ndarray:
-    n = max(8, int(np.ceil(2 * np.pi * radius / spacing)))
-    angles = np.arange(n) * 2 * np.pi / n
-    return radius * np.column_stack([np.cos(angles), np.sin(angles)])
-
-
-def _disc(radius: float, spacing: float) -> np.ndarray:
-    rings = [np.zeros((1, 2))]
-    for r in np.linspace(0.0, radius, max(2, int(np.ceil(radius / spacing)) + 1))[1:]:
-        rings.append(_circle(float(r), spacing))
-    return np.concatenate(rings)
-
-
-def _grid(a: float, b: float, spacing: float) -> np.ndarray:
-    """A grid over [-a, a] x [-b, b] including its edges, symmetric about the centre."""
-    u = np.linspace(-a, a, max(2, int(np.ceil(2 * a / spacing)) + 1))
-    v = np.linspace(-b, b, max(2, int(np.ceil(2 * b / spacing)) + 1))
-    return np.stack(np.meshgrid(u, v, indexing="ij"), axis=-1).reshape(-1, 2)
-
-
-def _sphere(radius: float, spacing: float) -> np.ndarray:
-    """Near-uniform points on a sphere (Fibonacci lattice)."""
-    n = max(20, int(np.ceil(4 * np.pi * radius**2 / spacing**2)))
-    i = np.arange(n) + 0.5
-    z = 1 - 2 * i / n
-    phi = np.pi * (1 + 5**0.5) * i
-    r = np.sqrt(1 - z**2)
-    return radius * np.column_stack([r * np.cos(phi), r * np.sin(phi), z])
-
-
-def _box_surface(half: np.ndarray, spacing: float) -> np.ndarray:
-    faces = []
-    for axis in range(3):
-        u, v = [i for i in range(3) if i != axis]
-        grid = _grid(half[u], half[v], spacing)
-        for sign in (-1.0, 1.0):
-            face = np.empty((len(grid), 3))
-            face[:, [u, v]] = grid
-            face[:, axis] = sign * half[axis]
-            faces.append(face)
-    return np.concatenate(faces)
-
-
-def _cylinder_surface(radius: float, half_length: float, spacing: float, caps: bool) -> np.ndarray:
-    ring = _circle(radius, spacing)
-    heights = np.linspace(
-        -half_length, half_length, max(2, int(np.ceil(2 * half_length / spacing)) + 1)
-    )
-    side = np.column_stack([np.tile(ring, (len(heights), 1)), np.repeat(heights, len(ring))])
-    if not caps:
-        return side
-    disc = _disc(radius, spacing)
-    ends = [np.column_stack([disc, np.full(len(disc), z)]) for z in (-half_length, half_length)]
-    return np.concatenate([side, *ends])
-
-
-def _capsule_surface(radius: float, half_length: float, spacing: float) -> np.ndarray:
-    ball = _sphere(radius, spacing)
-    top = ball[ball[:, 2] >= 0] + [0.0, 0.0, half_length]
-    bottom = ball[ball[:, 2] < 0] - [0.0, 0.0, half_length]
-    return np.concatenate(
-        [_cylinder_surface(radius, half_length, spacing, caps=False), top, bottom]
-    )
-
-
-def _geom_surface(model: mujoco.MjModel, geom: int, spacing: float) -> np.ndarray:
-    """Surface points of one primitive geom in its own frame."""
-    kind = int(model.geom_type[geom])
-    size = model.geom_size[geom]
-    if kind == mujoco.mjtGeom.mjGEOM_BOX:
-        return _box_surface(size, spacing)
-    if kind == mujoco.mjtGeom.mjGEOM_CYLINDER:
-        return _cylinder_surface(float(size[0]), float(size[1]), spacing, caps=True)
-    if kind == mujoco.mjtGeom.mjGEOM_SPHERE:
-        return _sphere(float(size[0]), spacing)
-    if kind == mujoco.mjtGeom.mjGEOM_CAPSULE:
-        return _capsule_surface(float(size[0]), float(size[1]), spacing)
-    if kind == mujoco.mjtGeom.mjGEOM_ELLIPSOID:
-        # A stretched sphere: spacing grows with the stretch, fine for the benchmark's few uses.
-        return _sphere(1.0, spacing / float(size.max())) * size
-    name = mujoco.mjtGeom(kind).name
-    raise ValueError(
-        f"geom {geom} is a {name}; model_from_geoms samples box, cylinder, "
-        "sphere, capsule and ellipsoid geoms only"
-    )
-
-
 def _is_axial(model: mujoco.MjModel, geom: int, axis_xy: np.ndarray) -> bool:
     """Whether a geom is round about the body's vertical line through ``axis_xy``."""
     kind = int(model.geom_type[geom])
@@ -407,23 +321,14 @@ def model_from_geoms(
     ``radially_symmetric`` is detected when not given: true when every geom is a sphere, or a
     vertical cylinder or capsule, on one common vertical axis. Meshes are not supported.
     """
-    body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, body_name)
-    if body < 0:
-        raise KeyError(f"no body named {body_name!r} in the model")
-    geoms = [
-        g
-        for g in range(model.ngeom)
-        if model.geom_bodyid[g] == body
-        and int(model.geom_group[g]) in groups
-        and model.geom_rgba[g][3] > 0
-    ]
-    if not geoms:
-        raise ValueError(f"body {body_name!r} has no visible geoms in groups {tuple(groups)}")
-    clouds = []
-    for g in geoms:
-        local = _geom_surface(model, g, spacing)
-        placement = Pose(model.geom_pos[g].copy(), model.geom_quat[g].copy())
-        clouds.append(local @ placement.rotation.T + placement.pos)
+    geoms = body_geoms(
+        model,
+        body_name,
+        lambda g: int(model.geom_group[g]) in groups and model.geom_rgba[g][3] > 0,
+        f"visible geoms in groups {tuple(groups)}",
+    )
+    # Samples on the edges too: the model's extent must be the object's, for size matching.
+    clouds = [placed_geom_cloud(model, g, spacing, edges=True).points for g in geoms]
     points = np.concatenate(clouds)
     if radially_symmetric is None:
         axis_xy = model.geom_pos[geoms[0]][:2]
