@@ -66,9 +66,6 @@ class Demonstration:
                 f"it has {sorted(self.streams)}"
             ) from None
 
-    def events_of(self, *kinds: str) -> list[Event]:
-        return [e for e in self.events if e.kind in kinds]
-
     @property
     def duration(self) -> float:
         return max(float(s.t[-1]) for s in self.streams.values())

@@ -22,8 +22,6 @@ from lfd_bench.demo.record import Demonstration, Event, Stream
 from lfd_bench.geometry import Pose
 from lfd_bench.sim.scene import Scene
 
-TCP_IN_BASE = Pose(np.array([0.0, 0.0, 0.145]), np.array([1.0, 0.0, 0.0, 0.0]))
-"""The 2F-85 pinch point seen from the gripper base the hand holds."""
 FREE_DRIVE_RESIDUAL_DAMPING = 0.1
 """Fraction of the servo damping left in free-drive (the real arm is not frictionless)."""
 GRIPPER_MOTION_S = 1.0
@@ -60,6 +58,7 @@ class TeachingSession:
         self._rec = _Recorder(1.0 / rate_hz)
         d = scene.data
         self._last: str | None = None
+        self._base_in_tcp = scene.tcp_in_gripper_base.inverse()
         self._hand_to_base()
         d.eq_active[scene.hand_weld] = 1
         self._objects = [o.name for o in scene.task.rigid_objects]
@@ -73,7 +72,7 @@ class TeachingSession:
     def pull(self, tcp_target: Pose) -> None:
         """Hold the TCP at ``tcp_target`` for one physics step (the hand pulls, the arm follows)."""
         s, d = self.scene, self.scene.data
-        hand = tcp_target @ TCP_IN_BASE.inverse()
+        hand = tcp_target @ self._base_in_tcp
         d.mocap_pos[s.hand_mocap] = hand.pos
         d.mocap_quat[s.hand_mocap] = hand.quat
         self._step()

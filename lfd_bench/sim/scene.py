@@ -126,6 +126,13 @@ class Scene:
             [m.jnt_qposadr[m.joint(f"arm/gripper/{s}_finger").id] for s in ("left", "right")]
         )
         self.tcp_site = m.site("arm/gripper/pinch").id
+        # From the MJCF, so the numbers live in one place: the fingers' travel added up (85 mm
+        # on the 2F-85) and the pinch point seen from the gripper base the person's hand holds.
+        fingers = [m.joint(f"arm/gripper/{side}_finger").id for side in ("left", "right")]
+        self.stroke = float(m.jnt_range[fingers, 1].sum())
+        self.tcp_in_gripper_base = Pose(
+            m.site_pos[self.tcp_site].copy(), m.site_quat[self.tcp_site].copy()
+        )
         self.gripper_base = m.body("arm/gripper/base").id
         self.hand_mocap = m.body_mocapid[m.body("human_hand").id]
         self.hand_weld = m.equality(HAND_WELD).id
@@ -153,15 +160,19 @@ class Scene:
 
     def home(self) -> None:
         """Robot at home with the gripper open, objects at their nominal poses, at rest."""
+        nominal = {o.name: Pose(np.array(o.pos), yaw_quat(0.0)) for o in self.task.rigid_objects}
+        self._start(nominal, np.random.default_rng(0))
+
+    def _start(self, placement: dict[str, Pose], rng: np.random.Generator) -> None:
+        """Reset the data: robot at home, gripper open, objects placed, particles filled."""
         mujoco.mj_resetData(self.model, self.data)
         self.set_arm(self.robot.home_array)
         self.data.ctrl[self.gripper_act] = self.robot.gripper_open
-        nominal = {o.name: Pose(np.array(o.pos), yaw_quat(0.0)) for o in self.task.rigid_objects}
-        for name, pose in nominal.items():
+        for name, pose in placement.items():
             self.set_object_pose(name, pose)
         for obj in self.task.objects:
             if obj.is_particles:
-                self._fill(obj, nominal[obj.fill], np.random.default_rng(0))
+                self._fill(obj, placement[obj.fill], rng)
         mujoco.mj_forward(self.model, self.data)
 
     def reset(self, placement: dict[str, Pose], rng: np.random.Generator) -> None:
@@ -170,13 +181,7 @@ class Scene:
         Particles are laid inside the container they fill and the scene is settled for 0.3 s so
         nothing starts in penetration.
         """
-        self.home()
-        for name, pose in placement.items():
-            self.set_object_pose(name, pose)
-        for obj in self.task.objects:
-            if obj.is_particles:
-                self._fill(obj, placement[obj.fill], rng)
-        mujoco.mj_forward(self.model, self.data)
+        self._start(placement, rng)
         mujoco.mj_step(self.model, self.data, nstep=self.settle_steps)
         self.data.time = 0.0
 
@@ -231,8 +236,8 @@ class Scene:
         return Pose.from_matrix(mat, self.data.site_xpos[self.tcp_site])
 
     def gripper_opening(self) -> float:
-        """Distance between the pad faces (m): 0.085 fully open."""
-        return float(0.085 - self.data.qpos[self.finger_qpos].sum())
+        """Distance between the pad faces (m): the full stroke when open, 0 when closed."""
+        return float(self.stroke - self.data.qpos[self.finger_qpos].sum())
 
     def particle_names(self, obj: str) -> list[str]:
         return self.task.object(obj).instances
