@@ -62,6 +62,9 @@ class ObjectSpec:
     drag: float = 0.0
     """Linear damping (N s/m) on the free joint: the viscous loss of a particle standing in for
     a drop of water (without it, frictionless drops slide out of a tilted bottle as a jet)."""
+    rests_in: str | None = None
+    """For a nested object (a cup in a cup): the object it starts inside. It is placed on that
+    object's ``nest`` site, and a depth camera, which sees the stack as one shape, finds it there."""
 
     @property
     def is_particles(self) -> bool:
@@ -93,6 +96,9 @@ class TaskSpec:
     trials_paper: int
     source: Path
     changelog: tuple[str, ...] = field(default=())
+    demonstration: str = "kinesthetic"
+    """How the task is demonstrated: ``kinesthetic`` (the robot is pulled by hand) or
+    ``observed`` (a person does it while the robot's camera watches)."""
 
     def object(self, name: str) -> ObjectSpec:
         for obj in self.objects:
@@ -154,6 +160,7 @@ def _parse_object(table: dict[str, Any], where: str) -> ObjectSpec:
         "count",
         "demo_offset",
         "drag",
+        "rests_in",
     }
     unknown = set(table) - known
     if unknown:
@@ -175,10 +182,12 @@ def _parse_object(table: dict[str, Any], where: str) -> ObjectSpec:
         count=int(table.get("count", 1)),
         demo_offset=(float(demo_offset[0]), float(demo_offset[1]), float(demo_offset[2])),
         drag=float(table.get("drag", 0.0)),
+        rests_in=table.get("rests_in"),
     )
 
 
-PERCEPTION_MODES = ("vision", "oracle")
+PERCEPTION_MODES = ("vision", "depth", "oracle")
+DEMONSTRATIONS = ("kinesthetic", "observed")
 
 
 def load_task_file(path: Path) -> TaskSpec:
@@ -211,6 +220,11 @@ def _check_references(spec: TaskSpec, where: str) -> None:
         raise InvalidTaskFileError(
             f"{where}: unknown perception {spec.perception!r}; valid: {', '.join(PERCEPTION_MODES)}"
         )
+    if spec.demonstration not in DEMONSTRATIONS:
+        raise InvalidTaskFileError(
+            f"{where}: unknown demonstration {spec.demonstration!r}; "
+            f"valid: {', '.join(DEMONSTRATIONS)}"
+        )
     try:
         predicate = get_predicate(spec.success)
     except UnknownNameError as exc:
@@ -236,6 +250,10 @@ def _task_from_toml(raw: dict[str, Any], where: str, path: Path) -> TaskSpec:
     for obj in objects:
         if obj.fill is not None and obj.fill not in names:
             raise InvalidTaskFileError(f"{where}: object {obj.name!r} fills unknown {obj.fill!r}")
+        if obj.rests_in is not None and obj.rests_in not in names:
+            raise InvalidTaskFileError(
+                f"{where}: object {obj.name!r} rests in unknown {obj.rests_in!r}"
+            )
     task_id = _require(raw, "id", str, where)
     if task_id.count("/") != 1 or not task_id.rsplit("-v", 1)[-1].isdigit():
         raise InvalidTaskFileError(f"{where}: id {task_id!r} must look like 'suite/name-v1'")
@@ -256,6 +274,7 @@ def _task_from_toml(raw: dict[str, Any], where: str, path: Path) -> TaskSpec:
         trials_paper=int(raw.get("paper", {}).get("trials", 10)),
         source=path,
         changelog=tuple(raw.get("changelog", ())),
+        demonstration=str(raw.get("demonstration", "kinesthetic")),
     )
 
 

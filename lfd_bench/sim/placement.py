@@ -32,10 +32,14 @@ def _overlaps(pose: Pose, obj: ObjectSpec, placed: list[tuple[Pose, ObjectSpec]]
 
 
 def sample_placement(task: TaskSpec, rng: np.random.Generator) -> Placement:
-    """Draw every rigid object's start pose, rejecting overlapping footprints."""
+    """Draw every rigid object's start pose, rejecting overlapping footprints.
+
+    Nested objects (``rests_in``) are not drawn: the scene puts them in their container."""
     placed: list[tuple[Pose, ObjectSpec]] = []
     out: Placement = {}
     for obj in task.rigid_objects:
+        if obj.rests_in is not None:
+            continue
         for _ in range(_MAX_DRAWS):
             pose = _draw(obj, rng)
             if not _overlaps(pose, obj, placed):
@@ -57,6 +61,7 @@ def demo_placement(task: TaskSpec) -> Placement:
             yaw_quat(o.demo_offset[2]),
         )
         for o in task.rigid_objects
+        if o.rests_in is None
     }
 
 

@@ -18,6 +18,7 @@ from dm_control import mjcf
 from lfd_bench._resources import data_dir
 from lfd_bench.geometry import Pose, yaw_quat
 from lfd_bench.perception.aruco import add_marker
+from lfd_bench.sim.human import ObservedHands, add_observed_hands
 from lfd_bench.sim.placement import particle_lattice
 from lfd_bench.sim.robots import RobotSpec, get_robot
 from lfd_bench.tasks import ObjectSpec, TaskSpec
@@ -32,16 +33,17 @@ def _load(kind: str, stem: str) -> mjcf.RootElement:
 
 
 def attach_robot(arena: mjcf.RootElement, robot: RobotSpec) -> None:
-    """Attach the arm with its gripper at the robot's mount pose."""
-    arm = _load("robots", robot.arm_file)
-    gripper = _load("robots", robot.gripper_file)
-    gripper.model = "gripper"
-    arm.model = "arm"
-    arm.find("site", "attachment_site").attach(gripper)
+    """Attach the robot, a gripper at each arm's wrist, at the robot's mount pose."""
+    body = _load("robots", robot.model_file)
+    body.model = robot.prefix
+    for arm in robot.arms:
+        gripper = _load("robots", robot.gripper_file)
+        gripper.model = arm.gripper
+        body.find("site", arm.mount_site).attach(gripper)
     mount = arena.worldbody.add(
         "site", name="robot_mount", pos=robot.base_pos, quat=yaw_quat(robot.base_yaw), size=[0.01]
     )
-    mount.attach(arm)
+    mount.attach(body)
 
 
 def _attach_object(arena: mjcf.RootElement, obj: ObjectSpec, instance: str) -> None:
@@ -63,14 +65,15 @@ def _attach_object(arena: mjcf.RootElement, obj: ObjectSpec, instance: str) -> N
         frame.add("freejoint")
 
 
-def _add_hand(arena: mjcf.RootElement) -> None:
-    """The synthetic human's hand: a mocap body that pulls the gripper base through a soft weld."""
+def _add_hand(arena: mjcf.RootElement, robot: RobotSpec) -> None:
+    """The kinesthetic teacher's hand: a mocap body that pulls the gripper base through a soft
+    weld (inactive outside demonstrations)."""
     arena.worldbody.add("body", name="human_hand", mocap=True, pos=[0, 0, 1.0])
     arena.equality.add(
         "weld",
         name=HAND_WELD,
         body1="human_hand",
-        body2="arm/gripper/base",
+        body2=robot.gripper_prefix(robot.arms[0].name) + "base",
         relpose=[0, 0, 0, 1, 0, 0, 0],
         active=False,
         solref=[0.02, 1.0],
@@ -82,13 +85,15 @@ def compose(task: TaskSpec) -> mjcf.RootElement:
     arena = _load("scenes", task.scene)
     robot = get_robot(task.robot)
     attach_robot(arena, robot)
-    # The base sits on the table top: its and the shoulder's capsules overlap the table by design.
-    for body in ("arm/base", "arm/shoulder_link"):
-        arena.contact.add("exclude", body1="table", body2=body)
+    for body in robot.table_excludes:
+        arena.contact.add("exclude", body1="table", body2=f"{robot.prefix}/{body}")
     for obj in task.objects:
         for instance in obj.instances:
             _attach_object(arena, obj, instance)
-    _add_hand(arena)
+    if task.demonstration == "kinesthetic":
+        _add_hand(arena, robot)
+    else:
+        add_observed_hands(arena, [o.name for o in task.rigid_objects])
     return arena
 
 
@@ -114,29 +119,47 @@ class Scene:
         self.model = mujoco.MjModel.from_xml_string(root.to_xml_string(), assets=root.get_assets())
         self.data = mujoco.MjData(self.model)
         m = self.model
-        self.arm_qpos = np.array(
-            [m.jnt_qposadr[m.joint(f"arm/{j}").id] for j in self.robot.arm_joints]
+        robot = self.robot
+        joints = [m.joint(name).id for name in robot.joint_names]
+        self.arm_qpos = m.jnt_qposadr[joints]
+        self.arm_dof = m.jnt_dofadr[joints]
+        self.arm_act = np.array([m.actuator(name).id for name in robot.joint_names])
+        self.fixed_qpos = np.array(
+            [m.jnt_qposadr[m.joint(f"{robot.prefix}/{j}").id] for j, _ in robot.fixed], dtype=int
         )
-        self.arm_dof = np.array(
-            [m.jnt_dofadr[m.joint(f"arm/{j}").id] for j in self.robot.arm_joints]
+        self.fixed_act = np.array(
+            [m.actuator(f"{robot.prefix}/{j}").id for j, _ in robot.fixed], dtype=int
         )
-        self.arm_act = np.array([m.actuator(f"arm/{j}").id for j in self.robot.arm_joints])
-        self.gripper_act = m.actuator("arm/gripper/fingers").id
+        self.fixed_values = np.array([v for _, v in robot.fixed])
+        prefixes = [robot.gripper_prefix(a.name) for a in robot.arms]
+        self.gripper_acts = np.array([m.actuator(f"{p}fingers").id for p in prefixes])
+        self.tcp_sites = np.array([m.site(f"{p}pinch").id for p in prefixes])
+        self.gripper_roots = np.array([self._root_body(p) for p in prefixes])
+        # The first arm's, for single-arm code (kinesthetic teaching, the gymnasium env).
+        self.gripper_act = int(self.gripper_acts[0])
+        self.tcp_site = int(self.tcp_sites[0])
+        self.gripper_base = int(self.gripper_roots[0])
         self.finger_qpos = np.array(
-            [m.jnt_qposadr[m.joint(f"arm/gripper/{s}_finger").id] for s in ("left", "right")]
+            [m.jnt_qposadr[m.joint(f"{prefixes[0]}{s}_finger").id] for s in ("left", "right")]
         )
-        self.tcp_site = m.site("arm/gripper/pinch").id
         # From the MJCF, so the numbers live in one place: the fingers' travel added up (85 mm
         # on the 2F-85) and the pinch point seen from the gripper base the person's hand holds.
-        fingers = [m.joint(f"arm/gripper/{side}_finger").id for side in ("left", "right")]
+        fingers = [m.joint(f"{prefixes[0]}{side}_finger").id for side in ("left", "right")]
         self.stroke = float(m.jnt_range[fingers, 1].sum())
         self.tcp_in_gripper_base = Pose(
             m.site_pos[self.tcp_site].copy(), m.site_quat[self.tcp_site].copy()
         )
-        self.gripper_base = m.body("arm/gripper/base").id
-        self.hand_mocap = m.body_mocapid[m.body("human_hand").id]
-        self.hand_weld = m.equality(HAND_WELD).id
-        self.gripper_bodies = self._subtree_bodies(self.gripper_base)
+        self.gripper_bodies_of = {
+            a.name: self._subtree_bodies(int(root))
+            for a, root in zip(robot.arms, self.gripper_roots, strict=True)
+        }
+        self.gripper_bodies = np.concatenate(list(self.gripper_bodies_of.values()))
+        if task.demonstration == "kinesthetic":
+            self.hand_mocap = m.body_mocapid[m.body("human_hand").id]
+            self.hand_weld = m.equality(HAND_WELD).id
+            self.hands: ObservedHands | None = None
+        else:
+            self.hands = ObservedHands(m, [o.name for o in task.rigid_objects])
         self.objects: dict[str, BodyHandle] = {}
         for obj in task.objects:
             for name in obj.instances:
@@ -145,6 +168,16 @@ class Scene:
                 jnt = m.body_jntadr[body]
                 self.objects[name] = BodyHandle(body, m.jnt_qposadr[jnt], m.jnt_dofadr[jnt])
         self.home()
+
+    def _root_body(self, prefix: str) -> int:
+        """The gripper's root body: the one of its bodies whose parent is not one of them."""
+        m = self.model
+        for b in range(m.nbody):
+            if m.body(b).name.startswith(prefix):
+                parent = m.body_parentid[b]
+                if not m.body(parent).name.startswith(prefix):
+                    return b
+        raise ValueError(f"no body named {prefix}*")
 
     def _subtree_bodies(self, root: int) -> np.ndarray:
         m = self.model
@@ -160,16 +193,27 @@ class Scene:
 
     def home(self) -> None:
         """Robot at home with the gripper open, objects at their nominal poses, at rest."""
-        nominal = {o.name: Pose(np.array(o.pos), yaw_quat(0.0)) for o in self.task.rigid_objects}
+        nominal = {
+            o.name: Pose(np.array(o.pos), yaw_quat(0.0))
+            for o in self.task.rigid_objects
+            if o.rests_in is None
+        }
         self._start(nominal, np.random.default_rng(0))
 
     def _start(self, placement: dict[str, Pose], rng: np.random.Generator) -> None:
         """Reset the data: robot at home, gripper open, objects placed, particles filled."""
         mujoco.mj_resetData(self.model, self.data)
         self.set_arm(self.robot.home_array)
-        self.data.ctrl[self.gripper_act] = self.robot.gripper_open
+        self.data.qpos[self.fixed_qpos] = self.fixed_values
+        self.data.ctrl[self.fixed_act] = self.fixed_values
+        self.data.ctrl[self.gripper_acts] = self.robot.gripper_open
+        if self.hands is not None:
+            self.hands.park(self.data)
         for name, pose in placement.items():
             self.set_object_pose(name, pose)
+        for obj in self.task.rigid_objects:
+            if obj.rests_in is not None:
+                self.set_object_pose(obj.name, self.nest_pose(placement[obj.rests_in]))
         for obj in self.task.objects:
             if obj.is_particles:
                 self._fill(obj, placement[obj.fill], rng)
@@ -210,6 +254,12 @@ class Scene:
                 Pose(container_pose.transform_point(point), np.array([1.0, 0, 0, 0])),
             )
 
+    def nest_pose(self, container: Pose, name: str | None = None) -> Pose:
+        """Where an object nested in a container at ``container`` sits (its ``nest`` site)."""
+        obj = name or next(o.rests_in for o in self.task.rigid_objects if o.rests_in)
+        site = self.model.site(f"{obj}/nest").id
+        return container @ Pose(self.model.site_pos[site].copy(), self.model.site_quat[site].copy())
+
     def set_arm(self, q: np.ndarray) -> None:
         self.data.qpos[self.arm_qpos] = q
         self.data.qvel[self.arm_dof] = 0.0
@@ -231,9 +281,11 @@ class Scene:
             self.data.qpos[h.qpos + 3 : h.qpos + 7].copy(),
         )
 
-    def tcp_pose(self) -> Pose:
-        mat = self.data.site_xmat[self.tcp_site].reshape(3, 3)
-        return Pose.from_matrix(mat, self.data.site_xpos[self.tcp_site])
+    def tcp_pose(self, arm: int = 0) -> Pose:
+        """Pinch-point pose of an arm's gripper (arm index in the robot's ``arms``)."""
+        site = self.tcp_sites[arm]
+        mat = self.data.site_xmat[site].reshape(3, 3)
+        return Pose.from_matrix(mat, self.data.site_xpos[site])
 
     def gripper_opening(self) -> float:
         """Distance between the pad faces (m): the full stroke when open, 0 when closed."""
