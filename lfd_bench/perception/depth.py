@@ -93,8 +93,9 @@ def depth_to_points(
     cam_R: np.ndarray,
     cam_p: np.ndarray,
     max_range: float = MAX_DEPTH_RANGE,
+    mask: np.ndarray | None = None,
 ) -> np.ndarray:
-    """Back-project a depth image to an (N, 3) world-frame point cloud.
+    """Back-project a depth image (or the pixels of ``mask``) to an (N, 3) world point cloud.
 
     ``K`` is the pinhole matrix (``aruco.camera_intrinsics``) and ``cam_R``/``cam_p`` the OpenCV-
     style extrinsics (``aruco.camera_extrinsics``). Depth is read as the optical-axis distance
@@ -102,11 +103,12 @@ def depth_to_points(
     beyond ``max_range`` (the far clip plane: nothing was hit) are dropped.
     """
     depth = np.asarray(depth, dtype=np.float64)
-    rows, cols = np.indices(depth.shape)
-    keep = np.isfinite(depth) & (depth > 0) & (depth < max_range)
-    z = depth[keep]
-    x = (cols[keep] - K[0, 2]) / K[0, 0] * z
-    y = (rows[keep] - K[1, 2]) / K[1, 1] * z
+    rows, cols = np.nonzero(np.ones(depth.shape, dtype=bool) if mask is None else mask)
+    z = depth[rows, cols]
+    keep = np.isfinite(z) & (z > 0) & (z < max_range)
+    rows, cols, z = rows[keep], cols[keep], z[keep]
+    x = (cols - K[0, 2]) / K[0, 0] * z
+    y = (rows - K[1, 2]) / K[1, 1] * z
     return np.stack([x, y, z], axis=1) @ np.asarray(cam_R).T + np.asarray(cam_p)
 
 

@@ -146,8 +146,20 @@ PR2 = RobotSpec(
     # Both hands 0.3 m above the table's near half, pinch at (0.45, +-0.3, 1.05) pointing down
     # (an IK solution, rounded; tests/test_pr2_model.py), out of the way of the work area.
     home=(
-        0.819, -0.287, 1.125, -1.64, 1.226, -1.975, 2.184,
-        -0.819, -0.287, -1.125, -1.64, -1.226, -1.975, -2.184,
+        0.819,
+        -0.287,
+        1.125,
+        -1.64,
+        1.226,
+        -1.975,
+        2.184,
+        -0.819,
+        -0.287,
+        -1.125,
+        -1.64,
+        -1.226,
+        -1.975,
+        -2.184,
     ),  # fmt: skip
     base_pos=(0.0, 0.0, 0.0),
     base_yaw=0.0,

@@ -228,6 +228,8 @@ class Scene:
         self._start(placement, rng)
         mujoco.mj_step(self.model, self.data, nstep=self.settle_steps)
         self.data.time = 0.0
+        self.start_poses = {o.name: self.object_pose(o.name) for o in self.task.rigid_objects}
+        """Where each object stood when the trial started (after settling)."""
 
     @property
     def settle_steps(self) -> int:
@@ -253,6 +255,14 @@ class Scene:
                 drops[i],
                 Pose(container_pose.transform_point(point), np.array([1.0, 0, 0, 0])),
             )
+
+    @property
+    def table_z(self) -> float:
+        """Height of the table top: the highest face of the ``table`` body's geoms."""
+        m = self.model
+        table = m.body("table").id
+        geoms = [g for g in range(m.ngeom) if m.geom_bodyid[g] == table]
+        return float(max(m.geom_pos[g][2] + m.geom_size[g][2] for g in geoms))
 
     def nest_pose(self, container: Pose, name: str | None = None) -> Pose:
         """Where an object nested in a container at ``container`` sits (its ``nest`` site)."""

@@ -1,0 +1,368 @@
+"""The observed demonstrator: a person at the table, filmed by the robot's head camera.
+
+:class:`ObservedHuman` plays an :class:`~lfd_bench.demo.observed_script.ObservedScript` with the
+two mocap hands of :mod:`lfd_bench.sim.human`, so objects really move in the physics (carried,
+tilted, stirred, held still, dropped). The head camera films it at the script's frame rate as
+RGB-D frames; each frame's depth and segmentation images give the hand pixels, back-projected to
+3-D points. :func:`perceive` then turns the recording into what the OIP system perceives (the
+trackers of :mod:`lfd_bench.perception.tracking`, with drift under occlusion and a supervisor's
+corrections, and contact counts from ragged hand masks against the *tracked* objects), and
+:func:`record_observed_demonstration` stores that as a :class:`Demonstration`. The true poses are
+kept in the file under ``truth/`` for diagnostics; no learner reads them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from lfd_bench.demo.observed_script import HandAction, ObservedScript
+from lfd_bench.demo.record import Demonstration, Event, Stream
+from lfd_bench.demo.script import ViaPoint
+from lfd_bench.evaluation.success import evaluate_success
+from lfd_bench.geometry import Pose
+from lfd_bench.perception.aruco import camera_extrinsics, camera_intrinsics
+from lfd_bench.perception.boxes import boxes_of
+from lfd_bench.perception.depth import depth_to_points
+from lfd_bench.perception.tracking import (
+    TrackerConfig,
+    hand_point_counts,
+    nearest_hand_distance,
+    noisy_hand_mask_points,
+    occlusion_fraction,
+    track_objects,
+    track_wrists,
+)
+from lfd_bench.sim.human import SIDES
+from lfd_bench.sim.motion import minimum_jerk, slerp
+from lfd_bench.sim.placement import demo_placement
+from lfd_bench.sim.scene import Scene
+
+DEMONSTRATOR = "observed-human"
+FRAME_SIZE = (640, 480)
+"""The paper's ASUS Xtion RGB-D camera."""
+GRIP_S = 0.6
+"""Seconds for a hand to close on an object or open again."""
+NO_POINT_M = 10.0
+"""Stand-in distance when no hand point is seen (files hold finite numbers only)."""
+HAND_CENTRE = np.array([0.0, 0.0, 0.07])
+"""Middle of the hand in the wrist frame: where it hides objects from the camera."""
+HAND_RADIUS = 0.05
+NESTED_M = 0.04
+"""Two objects whose origins are this close (a cup in a cup) look like one to the tracker."""
+
+
+def _euler_quat(euler_deg: tuple[float, float, float]) -> np.ndarray:
+    x, y, z, w = Rotation.from_euler("XYZ", euler_deg, degrees=True).as_quat()
+    return np.array([w, x, y, z])
+
+
+@dataclass
+class Recording:
+    """What happened and what the camera saw, frame by frame (true poses: box frames)."""
+
+    t: list[float] = field(default_factory=list)
+    objects: dict[str, list[np.ndarray]] = field(default_factory=dict)
+    wrists: dict[str, list[np.ndarray]] = field(default_factory=dict)
+    hand_points: dict[str, list[np.ndarray]] = field(default_factory=dict)
+    events: list[Event] = field(default_factory=list)
+
+
+@dataclass
+class _Track:
+    """One hand's motion within a step: key poses (of the wrist, or of the held object)."""
+
+    times: list[float]
+    poses: list[Pose]
+    closure: tuple[float, float] = (0.0, 0.0)
+
+    def at(self, t: float) -> Pose:
+        if t <= self.times[0]:
+            return self.poses[0]
+        for i in range(1, len(self.times)):
+            if t <= self.times[i]:
+                span = self.times[i] - self.times[i - 1]
+                u = float(minimum_jerk((t - self.times[i - 1]) / span)) if span > 0 else 1.0
+                a, b = self.poses[i - 1], self.poses[i]
+                return Pose(a.pos + u * (b.pos - a.pos), slerp(a.quat, b.quat, u))
+        return self.poses[-1]
+
+    @property
+    def end(self) -> float:
+        return self.times[-1]
+
+
+class ObservedHuman:
+    """Plays a script with the scene's two hands and films it with the task's camera."""
+
+    def __init__(self, scene: Scene, script: ObservedScript, rng: np.random.Generator) -> None:
+        if scene.hands is None:
+            raise ValueError(f"{scene.task.id} is not demonstrated by an observed person")
+        self.scene, self.script, self.rng = scene, script, rng
+        self.hands = scene.hands
+        self.speed = float(rng.uniform(*script.variability.speed))
+        self.closure = {s: 0.0 for s in SIDES}
+        self.grip_offset: dict[str, Pose] = {}
+        """Per holding hand: the wrist seen from the held object (fixed while gripped)."""
+        self.boxes = boxes_of(scene.model, [o.name for o in scene.task.rigid_objects])
+        width, height = FRAME_SIZE
+        self.renderer = mujoco.Renderer(scene.model, height, width)
+        self.K = camera_intrinsics(scene.model, scene.task.camera, width, height)
+        self._hand_geoms = {s: self.hands.geoms[i * 2 : i * 2 + 2] for i, s in enumerate(SIDES)}
+
+    # -- where things are -------------------------------------------------------------------
+
+    def _object_frame(self, name: str) -> Pose:
+        pose = self.scene.object_pose(name)
+        if self.scene.task.object(name).yaw_symmetry == 0:  # round: only its position means much
+            return Pose(pose.pos, np.array([1.0, 0.0, 0.0, 0.0]))
+        return pose
+
+    def _moving(self, side: str) -> Pose:
+        """The pose a move of this hand drives: the held object's, or the wrist's."""
+        held = self.hands.held[side]
+        if held is not None:
+            return self.scene.object_pose(held)
+        return self.hands.wrist(self.scene.data, side)
+
+    def _via_pose(self, via: ViaPoint, start: Pose) -> Pose:
+        quat = _euler_quat(via.euler_deg)
+        if via.frame == "start":
+            turn = Pose(np.zeros(3), quat)
+            return Pose(start.pos + np.array(via.pos), (turn @ Pose(np.zeros(3), start.quat)).quat)
+        frame = Pose.identity() if via.frame == "world" else self._object_frame(via.frame)
+        pose = frame @ Pose(np.array(via.pos), quat)
+        if not via.exact:
+            jitter = self.rng.normal(0.0, self.script.variability.via_jitter_m / np.sqrt(3), 3)
+            pose = Pose(pose.pos + jitter, pose.quat)
+        return pose
+
+    def _track(self, side: str, action: HandAction | None) -> _Track:
+        start = self._moving(side)
+        c = self.closure[side]
+        if action is None:
+            return _Track([0.0], [start], (c, c))
+        if action.kind == "move":
+            times, poses, t = [0.0], [start], 0.0
+            for via in action.via:
+                goal = self._via_pose(via, start)
+                t += via.duration / self.speed
+                times.append(t)
+                poses.append(goal)
+                if via.pause:
+                    t += via.pause / self.speed
+                    times.append(t)
+                    poses.append(goal)
+            return _Track(times, poses, (c, c))
+        if action.kind == "hold":
+            return _Track([0.0, action.duration / self.speed], [start, start], (c, c))
+        if action.kind == "grip":
+            return _Track([0.0, GRIP_S], [start, start], (c, 1.0))
+        return _Track([0.0, GRIP_S], [start, start], (c, 0.0))  # release
+
+    # -- playing ----------------------------------------------------------------------------
+
+    def _set_hand(self, side: str, track: _Track, t: float) -> None:
+        pose = track.at(t)
+        held = self.hands.held[side]
+        wrist = pose @ self.grip_offset[side] if held is not None else pose
+        u = min(1.0, t / track.end) if track.end > 0 else 1.0
+        c0, c1 = track.closure
+        self.closure[side] = c0 + u * (c1 - c0)
+        self.hands.set_wrist(self.scene.data, side, wrist, self.closure[side])
+
+    def _frame(self, rec: Recording) -> None:
+        s = self.scene
+        rec.t.append(float(s.data.time))
+        for name, box in self.boxes.items():
+            rec.objects.setdefault(name, []).append(box.box_pose(s.object_pose(name)).to_array())
+        for side in SIDES:
+            rec.wrists.setdefault(side, []).append(self.hands.wrist(s.data, side).to_array())
+        r = self.renderer
+        r.enable_depth_rendering()
+        r.update_scene(s.data, s.task.camera)
+        depth = r.render().copy()
+        r.disable_depth_rendering()
+        r.enable_segmentation_rendering()
+        r.update_scene(s.data, s.task.camera)
+        seg = r.render()
+        r.disable_segmentation_rendering()
+        R, p = camera_extrinsics(s.model, s.data, s.task.camera)
+        is_geom = seg[..., 1] == int(mujoco.mjtObj.mjOBJ_GEOM)
+        for side in SIDES:
+            mask = is_geom & np.isin(seg[..., 0], self._hand_geoms[side])
+            pts = depth_to_points(depth, self.K, R, p, mask=mask)
+            rec.hand_points.setdefault(side, []).append(pts)
+
+    def _begin(self, side: str, action: HandAction | None, rec: Recording) -> None:
+        """Events at a step's start: a release lets go at once (the hand then opens)."""
+        if action is not None and action.kind == "release" and self.hands.held[side]:
+            rec.events.append(Event(float(self.scene.data.time), "release", {"hand": side}))
+            self.hands.release(self.scene.data, side)
+            self.grip_offset.pop(side, None)
+
+    def _finish(self, side: str, action: HandAction | None, rec: Recording) -> None:
+        """Events at a step's end: a grip closes on its object once the fingers are closed."""
+        if action is not None and action.kind == "grip":
+            s = self.scene
+            obj_pose = s.object_pose(action.object)
+            self.hands.grip(s.data, side, action.object, obj_pose)
+            self.grip_offset[side] = obj_pose.inverse() @ self.hands.wrist(s.data, side)
+            rec.events.append(
+                Event(float(s.data.time), "grip", {"hand": side, "object": action.object})
+            )
+
+    def perform(self) -> Recording:
+        s = self.scene
+        m, d = s.model, s.data
+        rec = Recording()
+        frame_dt = 1.0 / self.script.frame_hz
+        for side in SIDES:
+            rest = self.script.rest[side]
+            self.hands.set_wrist(d, side, Pose(np.array(rest.pos), _euler_quat(rest.euler_deg)), 0)
+        mujoco.mj_forward(m, d)
+        next_frame = float(d.time)
+        dt = m.opt.timestep
+        for step in self.script.steps:
+            for side in SIDES:
+                self._begin(side, step.hands.get(side), rec)
+            tracks = {side: self._track(side, step.hands.get(side)) for side in SIDES}
+            duration = max(tr.end for tr in tracks.values())
+            t0 = float(d.time)
+            for k in range(int(np.ceil(duration / dt)) + 1):
+                tau = k * dt
+                for side in SIDES:
+                    self._set_hand(side, tracks[side], tau)
+                if d.time >= next_frame - 1e-9:
+                    mujoco.mj_forward(m, d)
+                    self._frame(rec)
+                    next_frame += frame_dt
+                mujoco.mj_step(m, d)
+            del t0
+            for side in SIDES:
+                self._finish(side, step.hands.get(side), rec)
+        return rec
+
+
+def _stack(values: list[np.ndarray]) -> np.ndarray:
+    return np.asarray(values, dtype=float)
+
+
+def _padded(frames: list[np.ndarray]) -> np.ndarray:
+    """(T, N, 3) with NaN rows where a frame had fewer points."""
+    n = max(1, max(len(f) for f in frames))
+    out = np.full((len(frames), n, 3), np.nan)
+    for i, f in enumerate(frames):
+        out[i, : len(f)] = f
+    return out
+
+
+def perceive(
+    scene: Scene, rec: Recording, rng: np.random.Generator, cfg: TrackerConfig | None = None
+) -> tuple[dict[str, Stream], dict]:
+    """What the OIP system perceives of a recording: streams for the demonstration file."""
+    task = scene.task
+    t = np.asarray(rec.t)
+    cfg = cfg or TrackerConfig(frame_rate=1.0 / float(np.median(np.diff(t))))
+    names = list(rec.objects)
+    truth = {n: _stack(rec.objects[n]) for n in names}
+    wrists = {s: _stack(rec.wrists[s]) for s in SIDES}
+    boxes = boxes_of(scene.model, names)
+    extents = {n: boxes[n].extent for n in names}
+    _, cam_p = camera_extrinsics(scene.model, scene.data, task.camera)
+    centres = np.stack(
+        [
+            np.array([Pose.from_array(w).transform_point(HAND_CENTRE) for w in wrists[s]])
+            for s in SIDES
+        ],
+        axis=1,
+    )
+    occlusion = {
+        n: occlusion_fraction(centres, truth[n], extents[n], cam_p, HAND_RADIUS) for n in names
+    }
+    nested: dict[str, np.ndarray] = {}
+    for obj in task.rigid_objects:
+        if obj.rests_in is not None:
+            close = (
+                np.linalg.norm(truth[obj.name][:, :3] - truth[obj.rests_in][:, :3], axis=1)
+                < NESTED_M
+            )
+            nested[obj.name] = close
+            nested[obj.rests_in] = close
+    round_objects = [o.name for o in task.rigid_objects if o.yaw_symmetry == 0]
+    tracked = track_objects(
+        truth, extents, occlusion, nested, cfg, rng, t=t, free_rotation=round_objects
+    )
+    seen_wrists, wrist_fixed = track_wrists(wrists, cfg, rng)
+    streams: dict[str, Stream] = {}
+    for n in names:
+        streams[f"object/{n}"] = Stream(t, tracked.perceived[n])
+        streams[f"truth/object/{n}"] = Stream(t, truth[n])
+        streams[f"corrected/{n}"] = Stream(t, tracked.corrected[n].astype(float))
+    for s in SIDES:
+        streams[f"wrist/{s}"] = Stream(t, seen_wrists[s])
+        streams[f"truth/wrist/{s}"] = Stream(t, wrists[s])
+        streams[f"corrected_wrist/{s}"] = Stream(t, wrist_fixed[s].astype(float))
+        points = noisy_hand_mask_points(_padded(rec.hand_points[s]), rng)
+        for n in names:
+            counts = hand_point_counts(points, tracked.perceived[n], extents[n])
+            dist = nearest_hand_distance(points, tracked.perceived[n], extents[n])
+            streams[f"hand_points/{s}/{n}"] = Stream(t, counts.astype(float))
+            streams[f"hand_min_dist/{s}/{n}"] = Stream(
+                t, np.where(np.isfinite(dist), dist, NO_POINT_M)
+            )
+    any_object = np.zeros(len(t), dtype=bool)
+    for n in names:
+        any_object |= tracked.corrected[n]
+    meta = {
+        "frames": len(t),
+        "frame_hz": cfg.frame_rate,
+        "corrected_frames": int(any_object.sum()),
+        "corrected_frames_by_object": {n: int(tracked.corrected[n].sum()) for n in names},
+        "corrected_wrist_frames": {s: int(wrist_fixed[s].sum()) for s in SIDES},
+        "object_extents": {n: extents[n].tolist() for n in names},
+    }
+    return streams, meta
+
+
+def record_observed_demonstration(scene: Scene, script: ObservedScript, seed: int) -> Demonstration:
+    """Set the demo scene up, perform the script, perceive it, judge the person's own result."""
+    rng = np.random.default_rng(seed)
+    placement = demo_placement(scene.task)
+    scene.reset(placement, rng)
+    human = ObservedHuman(scene, script, rng)
+    rec = human.perform()
+    for side in SIDES:
+        scene.hands.release(scene.data, side)
+    mujoco.mj_step(scene.model, scene.data, nstep=int(0.5 / scene.model.opt.timestep))
+    success, failure, _ = evaluate_success(scene)
+    streams, meta = perceive(scene, rec, rng)
+    scene.hands.park(scene.data)
+    meta.update(
+        {
+            "task_success": bool(success),
+            "task_failure": failure,
+            "start_poses": {
+                name: pose.to_array().tolist() for name, pose in _start_poses(scene, rec).items()
+            },
+        }
+    )
+    return Demonstration(
+        task=scene.task.id,
+        demonstrator=script.demonstrator,
+        demonstrator_version=script.version,
+        seed=seed,
+        modality="rgbd-observation",
+        streams=streams,
+        events=tuple(rec.events),
+        meta=meta,
+    )
+
+
+def _start_poses(scene: Scene, rec: Recording) -> dict[str, Pose]:
+    """Body poses of the objects in the first frame (for telling identical objects apart)."""
+    boxes = boxes_of(scene.model, list(rec.objects))
+    return {n: boxes[n].body_pose(Pose.from_array(rec.objects[n][0])) for n in rec.objects}
