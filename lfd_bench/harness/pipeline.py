@@ -127,6 +127,18 @@ def paper_numbers(task: TaskSpec, learner: str) -> dict[str, Any]:
     return dict(task.paper.get("baselines", {}).get(learner, {}))
 
 
+def demo_metrics(demo: Demonstration) -> dict[str, float]:
+    """What a suite's table reports of its demonstration: teaching time and button presses for a
+    kinesthetic one; frames filmed and frames the supervisor corrected for an observed one."""
+    if demo.modality == "rgbd-observation":
+        return {
+            "demo_frames": float(demo.meta["frames"]),
+            "corrected_frames": float(demo.meta["corrected_frames"]),
+            "corrected_wrist_frames": float(sum(demo.meta["corrected_wrist_frames"].values())),
+        }
+    return teaching_metrics(demo)
+
+
 def summary_rows(prepared: list[Prepared], results: list[TrialResult]) -> list[dict[str, Any]]:
     """One row per (task, learner), with the task's teaching metrics and the harness overhead."""
     by_task = {p.task.id: p for p in prepared}
@@ -135,8 +147,10 @@ def summary_rows(prepared: list[Prepared], results: list[TrialResult]) -> list[d
     for row in rows:
         row["paper"] = paper_numbers(by_task[row["task"]].task, row["learner"])
         demo = by_task[row["task"]].demo
-        row["metrics"].update(teaching_metrics(demo))
+        row["metrics"].update(demo_metrics(demo))
         group = [r for r in results if r.task == row["task"] and r.learner == row["learner"]]
+        if any("plan_found" in r.metrics for r in group):
+            row["metrics"]["plan_found"] = float(sum(r.metrics.get("plan_found", 0) for r in group))
         rates = [r.raw_step_rate for r in group if np.isfinite(r.raw_step_rate)]
         row["mj_step_rate"] = float(np.mean(rates)) if rates else None
         row["harness_overhead"] = _overhead(group)

@@ -24,6 +24,13 @@ def _kinesthetic_recorder(scene: Scene, seed: int) -> Demonstration:
     return record_demonstration(scene, script_for(scene.task.id), seed)
 
 
+def _observed_recorder(scene: Scene, seed: int) -> Demonstration:
+    from lfd_bench.demo.observed import record_observed_demonstration
+    from lfd_bench.demo.observed_script import observed_script_for
+
+    return record_observed_demonstration(scene, observed_script_for(scene.task.id), seed)
+
+
 @dataclass(frozen=True)
 class SuiteSpec:
     name: str
@@ -47,6 +54,18 @@ SUITES: dict[str, SuiteSpec] = {
             MetricColumn("pose_error_mm", "Pose err", None, ".2f", "mm"),
         ),
         paper_seed=20240501,
+    ),
+    "oip": SuiteSpec(
+        name="oip",
+        learners=("oip",),
+        record=_observed_recorder,
+        columns=(
+            MetricColumn("plan_found", "Plans", None, ".0f"),
+            MetricColumn("demo_frames", "Frames", "demo_frames", ".0f"),
+            MetricColumn("corrected_frames", "Corrected", "corrected_frames", ".0f"),
+            MetricColumn("pose_error_mm", "Pose err", None, ".1f", "mm"),
+        ),
+        paper_seed=20170529,
     ),
 }
 

@@ -83,7 +83,7 @@ def run_trial(
     skill = _skill(spec.learner, spec.task, json.dumps(spec.skill, sort_keys=True))
     perception = _perception(spec.perception, spec.position_noise, spec.yaw_noise)
     perception.prepare(scene)
-    arm_ik(task.robot)
+    ik = arm_ik(task.robot) if len(scene.robot.arms) == 1 else None
     step_rate = _process_step_rate(spec.task)
     start = time.perf_counter()
     prepare(scene, spec.seed)
@@ -102,8 +102,19 @@ def run_trial(
     try:
         if missing:
             raise PlanningError(f"not detected: {', '.join(missing)}")
-        ctx = PlanningContext(task, arm_ik(task.robot), scene.arm_q(), scene.model.opt.timestep)
+        ctx = PlanningContext(
+            task,
+            ik,
+            scene.arm_q(),
+            scene.model.opt.timestep,
+            model=scene.model,
+            qpos=scene.data.qpos.copy(),
+            table_z=scene.table_z,
+        )
+        metrics["plan_found"] = 0.0
         plan = skill.plan(estimates, ctx, stream(spec.seed, PLANNING))
+        metrics["plan_found"] = 1.0
+        metrics.update({f"plan/{k}": float(v) for k, v in plan.info.items()})
         if plan.duration > task.time_limit_s:
             raise PlanningError(
                 f"plan takes {plan.duration:.0f} s, over the {task.time_limit_s:.0f} s limit"

@@ -16,6 +16,7 @@ from importlib import metadata
 from pathlib import Path
 from typing import Any, Protocol, runtime_checkable
 
+import mujoco
 import numpy as np
 
 from lfd_bench.demo.record import Demonstration
@@ -34,9 +35,15 @@ class PlanningContext:
     """What a skill may use to plan a trial: the robot's IK, its joints now, the task spec."""
 
     task: TaskSpec
-    ik: ArmIK
+    ik: ArmIK | None
+    """IK of a single-arm robot (None for two arms: their skills plan on ``model``)."""
     q_start: np.ndarray
     dt: float = 0.002
+    model: mujoco.MjModel | None = None
+    """The scene's model, for skills that check collisions or solve IK in the whole scene."""
+    qpos: np.ndarray | None = None
+    """The robot's configuration now (object entries are stale: plan from the estimates)."""
+    table_z: float = 0.0
 
 
 @runtime_checkable
@@ -80,6 +87,7 @@ def register(name: str) -> Callable[[Callable[[], Learner]], Callable[[], Learne
 
 def _factories() -> dict[str, Callable[[], Learner]]:
     import lfd_bench.learners.dmp  # noqa: F401  (registers built-ins)
+    import lfd_bench.learners.oip.learner  # noqa: F401
     import lfd_bench.learners.waypoint  # noqa: F401
 
     found = dict(_BUILTIN)

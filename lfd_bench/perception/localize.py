@@ -5,6 +5,7 @@ OpenCV, solve each marker's pose with PnP from the camera intrinsics and extrins
 MJCF camera, and map marker poses to object poses through where each marker is printed. Objects
 rest on the table, so the estimate keeps its heading and drops roll and pitch (a gravity prior
 that removes PnP's weakest direction, the tilt of a small square seen from afar).
+``depth`` (the OIP paper's method, below): model-based re-localisation from a depth image.
 ``oracle``: the true pose plus configurable Gaussian noise, for fast runs and ablations.
 """
 
@@ -24,6 +25,14 @@ from lfd_bench.perception.aruco import (
     detect_markers,
     render_rgb,
 )
+from lfd_bench.perception.depth import (
+    ObjectModel,
+    depth_to_points,
+    localize_objects,
+    model_from_geoms,
+    render_depth,
+)
+from lfd_bench.sim.placement import demo_placement
 from lfd_bench.sim.scene import Scene
 
 IMAGE_SIZE = (1280, 960)
@@ -111,12 +120,65 @@ class VisionPerception:
         return out
 
 
+DEPTH_SIZE = (640, 480)
+"""The OIP paper's RGB-D camera (ASUS Xtion PRO Live)."""
+
+
+class DepthPerception:
+    """The OIP system's re-localisation: the head camera's depth image, table plane, clusters,
+    size matching and ICP (:func:`lfd_bench.perception.depth.localize_objects`). Identical objects
+    take the roles of the demonstration objects they stand nearest. A nested object (a cup in a
+    cup) is one shape to a depth camera: the stack is matched as one model and the nested object
+    is placed on its container's ``nest`` site."""
+
+    name = "depth"
+
+    def __init__(self) -> None:
+        self._renderers: dict[int, mujoco.Renderer] = {}
+        self._models: dict[int, list[ObjectModel]] = {}
+
+    def prepare(self, scene: Scene) -> None:
+        key = id(scene.model)
+        if key in self._renderers:
+            return
+        self._renderers[key] = mujoco.Renderer(scene.model, DEPTH_SIZE[1], DEPTH_SIZE[0])
+        nested = {o.rests_in: o.name for o in scene.task.rigid_objects if o.rests_in}
+        models = []
+        for obj in scene.task.rigid_objects:
+            if obj.rests_in is not None:
+                continue
+            model = model_from_geoms(scene.model, f"{obj.name}/body", name=obj.name)
+            if obj.name in nested:  # the stack, as the camera sees it
+                inner = model_from_geoms(scene.model, f"{nested[obj.name]}/body")
+                on = scene.nest_pose(Pose.identity(), nested[obj.name])
+                points = np.vstack([model.points, inner.points @ on.rotation.T + on.pos])
+                extent = points.max(axis=0) - points.min(axis=0)
+                model = ObjectModel(obj.name, points, extent, model.radially_symmetric)
+            models.append(model)
+        self._models[key] = models
+
+    def localize(self, scene: Scene, rng: np.random.Generator) -> dict[str, Pose]:
+        self.prepare(scene)
+        m, d, task = scene.model, scene.data, scene.task
+        w, h = DEPTH_SIZE
+        depth = render_depth(m, d, task.camera, w, h, renderer=self._renderers[id(m)])
+        cam_R, cam_p = camera_extrinsics(m, d, task.camera)
+        points = depth_to_points(depth, camera_intrinsics(m, task.camera, w, h), cam_R, cam_p)
+        found = localize_objects(points, self._models[id(m)], rng, demo_placement(task))
+        for obj in task.rigid_objects:
+            if obj.rests_in is not None and obj.rests_in in found:
+                found[obj.name] = scene.nest_pose(found[obj.rests_in], obj.name)
+        return found
+
+
 def get_perception(name: str, position_noise: float = 0.0, yaw_noise: float = 0.0) -> Perception:
     if name == "vision":
         return VisionPerception()
+    if name == "depth":
+        return DepthPerception()
     if name == "oracle":
         return OraclePerception(position_noise, yaw_noise)
-    raise UnknownNameError("perception", name, ["vision", "oracle"])
+    raise UnknownNameError("perception", name, ["vision", "depth", "oracle"])
 
 
 def pose_errors(scene: Scene, estimates: dict[str, Pose]) -> dict[str, float]:

@@ -28,6 +28,8 @@ class GripperSegment:
     name: str
     command: float
     duration: float
+    arm: int = 0
+    """Which arm's gripper (index in the robot's ``arms``)."""
 
 
 Segment = ArmSegment | GripperSegment

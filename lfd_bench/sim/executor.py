@@ -96,7 +96,7 @@ class Executor:
                     self._step(trace)
                 hold = segment.q[-1]
             else:
-                s.data.ctrl[s.gripper_act] = segment.command
+                s.data.ctrl[s.gripper_acts[segment.arm]] = segment.command
                 s.data.ctrl[s.arm_act] = hold
                 for _ in range(n):
                     self._step(trace)

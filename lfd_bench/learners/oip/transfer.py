@@ -1,0 +1,353 @@
+"""Task transfer and execution planning of an OIP (seeds/001, §VI): a program becomes a plan.
+
+At a trial the program is grounded in what perception found: every pose of the program is
+relative to an object, so it is mapped through that object's *estimated* box pose. Then, step by
+step and arm by arm (the paper's synchronised slices):
+
+* **grasp**: the grasp planner (:mod:`lfd_bench.planning.grasps`) scores candidates on the
+  object's surface cloud with the paper's terms (antipodality, collisions with the object and
+  the table, closeness to the demonstrated wrist, reachability of the arm's later poses with
+  this grasp, relaxed about the axis of round objects); the arm moves to the pre-grasp pose and
+  straight in, then the gripper closes;
+* **move**: the held object's goal is the demonstrated pose relative to the reference object
+  (the held object's own start pose when it is its own reference); the gripper goal follows from
+  the grasp chosen. A straight Cartesian line is tried first; if IK fails on it or it collides,
+  RRT-Connect over MuJoCo collision checks plans in joint space instead;
+* **follow**: the demonstrated trajectory, relative to its reference, is tracked through IK;
+* **ungrasp**: the gripper opens and the arm backs off along its approach and up.
+
+Each arm's motion in a step is retimed within the joint speed limit (the follow keeps the
+demonstration's pace unless that is too fast: then it is slowed as a whole, the paper's slowdown
+factor), and the two arms are synchronised slice by slice into one joint trajectory. Any planning
+failure raises :class:`~lfd_bench.exceptions.PlanningError` with the reason.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+
+from lfd_bench.exceptions import PlanningError
+from lfd_bench.geometry import Pose
+from lfd_bench.learners.oip.program import (
+    Follow,
+    Grasp,
+    Move,
+    Program,
+    Ungrasp,
+    object_in_reference,
+)
+from lfd_bench.perception.boxes import ObjectBox, boxes_of
+from lfd_bench.planning.cartesian import CartesianPlanner
+from lfd_bench.planning.collision import CollisionChecker
+from lfd_bench.planning.grasps import (
+    GripperGeometry,
+    SurfaceCloud,
+    is_radially_symmetric,
+    pre_grasp,
+    relaxed_yaw_options,
+    select_grasp,
+    surface_cloud,
+    to_pinch_site,
+)
+from lfd_bench.planning.plan import ArmSegment, GripperSegment, Plan, Segment
+from lfd_bench.planning.retime import retime, synchronise
+from lfd_bench.planning.rrt import rrt_connect
+from lfd_bench.sim.robots import RobotSpec
+
+RETREAT_M = 0.08
+"""How far an arm backs off along its approach after letting go, then as much again upward."""
+GRIPPER_S = 0.8
+"""Seconds to close or open a gripper (the arm holds still meanwhile)."""
+TABLE_GRID_M = 0.01
+TABLE_PATCH_M = 0.15
+"""Table points within this distance of an object join its grasp obstacles."""
+
+
+@dataclass
+class _ArmState:
+    q: np.ndarray
+    held: str | None = None
+    pinch_in_object: Pose | None = None
+    """The chosen grasp: pinch site in the held object's box frame."""
+    demo_grasp: Grasp | None = None
+
+
+@dataclass
+class TransferReport:
+    """What planning found, for the trial record."""
+
+    straight_moves: int = 0
+    rrt_moves: int = 0
+    grasps: dict[str, float] = field(default_factory=dict)
+    """Per grasped object: the score of the grasp chosen."""
+
+
+class Transfer:
+    """Plans one trial of a program on a scene model whose objects stand where they are seen."""
+
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        qpos: np.ndarray,
+        robot: RobotSpec,
+        estimates: dict[str, Pose],
+        table_z: float,
+        rng: np.random.Generator,
+        dt: float,
+    ) -> None:
+        self.model, self.robot, self.rng, self.dt = model, robot, rng, dt
+        self.boxes: dict[str, ObjectBox] = boxes_of(model, list(estimates))
+        self.table_z = table_z
+        self.qpos = np.asarray(qpos, dtype=float).copy()
+        for name, pose in estimates.items():  # the planner's world is the perceived one
+            jnt = model.body_jntadr[model.body_parentid[model.body(f"{name}/body").id]]
+            adr = model.jnt_qposadr[jnt]
+            self.qpos[adr : adr + 3] = pose.pos
+            self.qpos[adr + 3 : adr + 7] = pose.quat
+        self.start = {n: self.boxes[n].box_pose(p) for n, p in estimates.items()}
+        self.now = dict(self.start)
+        """Predicted box pose of every object as the plan goes on."""
+        self.arms: dict[str, _ArmState] = {}
+        self.planners: dict[str, CartesianPlanner] = {}
+        self.qadr: dict[str, np.ndarray] = {}
+        for arm in robot.arms:
+            names = [f"{robot.prefix}/{j}" for j in arm.joints]
+            self.qadr[arm.name] = np.array([model.jnt_qposadr[model.joint(n).id] for n in names])
+            self.arms[arm.name] = _ArmState(self.qpos[self.qadr[arm.name]].copy())
+            self.planners[arm.name] = CartesianPlanner(
+                model, f"{robot.gripper_prefix(arm.name)}pinch", names
+            )
+        self.clouds: dict[str, SurfaceCloud] = {}
+        self.report = TransferReport()
+
+    # -- the world the planner sees ---------------------------------------------------------
+
+    def _world_qpos(self) -> np.ndarray:
+        """Reference configuration: both arms where the plan has them, objects as predicted."""
+        q = self.qpos.copy()
+        for name, state in self.arms.items():
+            q[self.qadr[name]] = state.q
+        for name, box_pose in self.now.items():
+            body = self.boxes[name].body_pose(box_pose)
+            jnt = self.model.body_jntadr[self.model.body_parentid[self.model.body(f"{name}/body").id]]
+            adr = self.model.jnt_qposadr[jnt]
+            q[adr : adr + 3] = body.pos
+            q[adr + 3 : adr + 7] = body.quat
+        return q
+
+    def _planner(self, arm: str) -> CartesianPlanner:
+        planner = self.planners[arm]
+        planner.set_reference(self._world_qpos())
+        return planner
+
+    def _checker(self, arm: str, ignore: list[str]) -> CollisionChecker:
+        return CollisionChecker(
+            self.model,
+            self.qadr[arm],
+            ignore_bodies=[f"{n}/body" for n in ignore],
+            reference_qpos=self._world_qpos(),
+        )
+
+    def _pinch(self, arm: str) -> Pose:
+        return self._planner(arm).forward(self.arms[arm].q)
+
+    # -- motions ----------------------------------------------------------------------------
+
+    def _move_to(self, arm: str, goal: Pose, ignore: list[str]) -> np.ndarray:
+        """Joint path to a pinch pose: straight line first, RRT-Connect if that fails."""
+        state = self.arms[arm]
+        planner = self._planner(arm)
+        checker = self._checker(arm, ignore)
+        try:
+            path = planner.straight_line(planner.forward(state.q), goal, state.q)
+            if all(checker.is_free(q) for q in path[1:]):
+                self.report.straight_moves += 1
+                return path
+        except PlanningError:
+            pass
+        q_goal = planner.solve(goal, state.q)
+        low, high = checker.joint_limits
+        try:
+            path = rrt_connect(checker, state.q, q_goal, low, high, self.rng, max_iters=1500)
+        except PlanningError as exc:
+            raise PlanningError(f"{arm} arm: no path to {np.round(goal.pos, 3).tolist()} ({exc})")
+        self.report.rrt_moves += 1
+        return path
+
+    def _cloud(self, obj: str) -> SurfaceCloud:
+        if obj not in self.clouds:
+            self.clouds[obj] = surface_cloud(self.model, f"{obj}/body")
+        return self.clouds[obj]
+
+    def _table_points(self, obj: str) -> np.ndarray:
+        """Table-top points around the object, in its body frame (grasp obstacles)."""
+        body = self.boxes[obj].body_pose(self.now[obj])
+        ticks = np.arange(-TABLE_PATCH_M, TABLE_PATCH_M + 1e-9, TABLE_GRID_M)
+        gx, gy = np.meshgrid(ticks, ticks)
+        world = np.stack(
+            [gx.ravel() + body.pos[0], gy.ravel() + body.pos[1], np.full(gx.size, self.table_z)],
+            axis=1,
+        )
+        return (world - body.pos) @ body.rotation
+
+    def _future_goals(self, program: Program, index: int, arm: str, grasp: Grasp) -> list[Pose]:
+        """Box poses the grasped object must take later in the program (for reachability)."""
+        goals: list[Pose] = []
+        for step in program.steps[index + 1 :]:
+            action = step.action(arm)
+            if isinstance(action, Ungrasp):
+                break
+            if isinstance(action, Move):
+                goals.append(self._object_goal(arm, action.reference, action.ee_in_reference, grasp))
+            elif isinstance(action, Follow):
+                for ee in (action.trajectory[0], action.trajectory[-1]):
+                    goals.append(self._object_goal(arm, action.reference, ee, grasp))
+        return goals
+
+    def _grasp(self, program: Program, index: int, arm: str, action: Grasp) -> np.ndarray:
+        state = self.arms[arm]
+        obj = action.object
+        box = self.boxes[obj]
+        body = box.body_pose(self.now[obj])
+        cloud = self._cloud(obj)
+        round_obj = is_radially_symmetric(cloud.points)
+        demo_wrist = box.in_body @ action.ee_in_object
+        futures = self._future_goals(program, index, arm, action)
+        planner = self._planner(arm)
+
+        def reachable(tool_in_body: Pose) -> float:
+            pinch_in_body = to_pinch_site(tool_in_body)
+            pinch_in_box = box.in_body.inverse() @ pinch_in_body
+            poses = [body @ to_pinch_site(pre_grasp(tool_in_body)), body @ pinch_in_body]
+            poses += [goal @ pinch_in_box for goal in futures]
+            q = state.q
+            for k, pose in enumerate(poses):
+                options = relaxed_yaw_options(pose, round_obj) if k >= 2 else [pose]
+                for option in options:
+                    try:
+                        q = planner.solve(option, q, max_iters=60)
+                        break
+                    except PlanningError:
+                        continue
+                else:
+                    return k / len(poses)
+            return 1.0
+
+        tool, score = select_grasp(
+            cloud, GripperGeometry(), self._table_points(obj), demo_wrist, reachable, self.rng,
+            max_reachability_calls=12,
+        )  # fmt: skip
+        if score.reachable_fraction < 1.0:
+            raise PlanningError(f"no reachable grasp of {obj} for the {arm} arm")
+        self.report.grasps[obj] = float(score.total)
+        pinch_in_body = to_pinch_site(tool)
+        state.pinch_in_object = box.in_body.inverse() @ pinch_in_body
+        approach = self._move_to(arm, body @ to_pinch_site(pre_grasp(tool)), ignore=[])
+        state.q = approach[-1]
+        inward = self._planner(arm).straight_line(
+            self._pinch(arm), body @ pinch_in_body, state.q
+        )
+        state.q = inward[-1]
+        state.held, state.demo_grasp = obj, action
+        return np.vstack([approach, inward[1:]])
+
+    def _ref_pose(self, arm: str, reference: str) -> Pose:
+        state = self.arms[arm]
+        return self.start[reference] if reference == state.held else self.now[reference]
+
+    def _object_goal(self, arm: str, reference: str, ee_in_ref: Pose, grasp: Grasp) -> Pose:
+        return self._ref_pose(arm, reference) @ object_in_reference(ee_in_ref, grasp.ee_in_object)
+
+    def _carry(self, arm: str, action: Move) -> np.ndarray:
+        state = self.arms[arm]
+        goal = self._object_goal(arm, action.reference, action.ee_in_reference, state.demo_grasp)
+        path = self._move_to(arm, goal @ state.pinch_in_object, ignore=[state.held])
+        state.q = path[-1]
+        self.now[state.held] = goal
+        return path
+
+    def _follow(self, arm: str, action: Follow) -> tuple[np.ndarray, float]:
+        state = self.arms[arm]
+        goals = [
+            self._object_goal(arm, action.reference, ee, state.demo_grasp)
+            for ee in action.trajectory
+        ]
+        pinches = [g @ state.pinch_in_object for g in goals]
+        planner = self._planner(arm)
+        lead = self._move_to(arm, pinches[0], ignore=[state.held])
+        state.q = lead[-1]
+        path = planner.follow(pinches, state.q)
+        state.q = path[-1]
+        self.now[state.held] = goals[-1]
+        return np.vstack([lead, path[1:]]), float(action.times[-1] - action.times[0])
+
+    def _retreat(self, arm: str) -> np.ndarray:
+        state = self.arms[arm]
+        pinch = self._pinch(arm)
+        back = pinch.transform_point(np.array([0.0, 0.0, -RETREAT_M]))  # site z: out of the palm
+        goal = Pose(back + np.array([0.0, 0.0, RETREAT_M]), pinch.quat)
+        state.held, state.pinch_in_object, state.demo_grasp = None, None, None
+        path = self._move_to(arm, goal, ignore=[])
+        state.q = path[-1]
+        return path
+
+    # -- the whole program ------------------------------------------------------------------
+
+    def plan(self, program: Program) -> Plan:
+        segments: list[Segment] = []
+        arm_names = [a.name for a in self.robot.arms]
+        vmax = self.robot.max_joint_velocity
+        for index, step in enumerate(program.steps):
+            timed: dict[str, tuple[np.ndarray, np.ndarray] | None] = {}
+            closing: list[str] = []
+            for arm in arm_names:
+                action = step.action(arm)
+                start_q = self.arms[arm].q.copy()
+                path, min_duration = None, 0.0
+                if isinstance(action, Grasp):
+                    path = self._grasp(program, index, arm, action)
+                    closing.append(arm)
+                elif isinstance(action, Move):
+                    path = self._carry(arm, action)
+                elif isinstance(action, Follow):
+                    path, min_duration = self._follow(arm, action)
+                elif isinstance(action, Ungrasp):
+                    segments.append(self._gripper(arm, self.robot.gripper_open))
+                    path = self._retreat(arm)
+                if path is None or np.allclose(path, start_q):
+                    timed[arm] = None
+                    continue
+                t, q = retime(np.vstack([start_q, path]), vmax, self.dt)
+                if min_duration > t[-1]:  # keep the demonstrated pace where the robot can
+                    t = t * (min_duration / t[-1])
+                timed[arm] = (t, q)
+            segments.extend(self._synchronised(arm_names, timed, step_index=index))
+            segments.extend(self._gripper(arm, self.robot.gripper_closed) for arm in closing)
+        info = {
+            "straight_moves": float(self.report.straight_moves),
+            "rrt_moves": float(self.report.rrt_moves),
+        }
+        return Plan(tuple(segments), info)
+
+    def _gripper(self, arm: str, command: float) -> GripperSegment:
+        index = [a.name for a in self.robot.arms].index(arm)
+        return GripperSegment(f"{arm} gripper", command, GRIPPER_S, arm=index)
+
+    def _synchronised(
+        self, arm_names: list[str], timed: dict, step_index: int
+    ) -> list[ArmSegment]:
+        if all(v is None for v in timed.values()):
+            return []
+        starts = {a: self.arms[a].q if timed[a] is None else timed[a][1][0] for a in arm_names}
+        if len(arm_names) == 1:
+            t, q = timed[arm_names[0]]
+            return [ArmSegment(f"step {step_index + 1}", t - t[0], q)]
+        a, b = arm_names
+        (ta, qa), (tb, qb) = (
+            s[0] for s in synchronise([timed[a]], [timed[b]], starts[a], starts[b])
+        )
+        q = np.hstack([qa, qb])
+        return [ArmSegment(f"step {step_index + 1}", ta - ta[0], q)]
