@@ -88,7 +88,9 @@ class OipLearner:
 
     def fit(self, demos: Sequence[Demonstration], task: TaskSpec) -> OipSkill:
         if len(demos) != 1:
-            raise InvalidDemoFileError(f"oip learns from exactly one demonstration, got {len(demos)}")
+            raise InvalidDemoFileError(
+                f"oip learns from exactly one demonstration, got {len(demos)}"
+            )
         demo = demos[0]
         program = synthesize(observed_demo(demo), task.id)
         starts = {

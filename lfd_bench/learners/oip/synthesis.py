@@ -65,6 +65,10 @@ class SynthesisConfig:
     """A held object is let go only when no hand point is within this distance (metres)."""
     inflation: float = 0.06
     """Metres added to every dimension of both boxes before the interaction overlap test."""
+    min_interaction_frames: int = 4
+    """An interaction starts or stops only once the new state has lasted this many frames. Our
+    addition: a pair whose inflated boxes hover at the overlap threshold (a cup set down beside a
+    plate) would otherwise flicker with tracker noise and cut the program into slivers."""
 
 
 @dataclass(frozen=True)
@@ -344,6 +348,29 @@ def held_interactions(
     return inter & (held_any[:, :, None] | held_any[:, None, :])
 
 
+def debounce(relevant: np.ndarray, frames: int) -> np.ndarray:
+    """(T, N, N) states that change only after the new state has held for ``frames`` frames."""
+    out = relevant.copy()
+    if frames <= 1:
+        return out
+    state = relevant[0].copy()
+    run = np.zeros(state.shape, dtype=int)
+    for f in range(1, len(relevant)):
+        differs = relevant[f] != state
+        run = np.where(differs, run + 1, 0)
+        flip = run >= frames
+        state = np.where(flip, relevant[f], state)
+        run = np.where(flip, 0, run)
+        out[f] = state
+    # A change is dated where it began, not where it was confirmed.
+    shifted = out.copy()
+    if frames > 1:
+        shifted[: -(frames - 1)] = out[frames - 1 :]
+        shifted[-(frames - 1) :] = out[-1]
+    shifted[0] = out[0]
+    return shifted
+
+
 def segmentation_points(holding: Mapping[str, list[str | None]], relevant: np.ndarray) -> list[int]:
     """Frames (>= 1) where a hand's held object changes or a held pair's interaction changes."""
     changed = np.any(relevant[1:] != relevant[:-1], axis=(1, 2))
@@ -531,7 +558,7 @@ def synthesize(demo: ObservedDemo, task_id: str, config: SynthesisConfig | None 
     holding = detect_holding(demo, cfg)
     gaps = box_gaps(demo)
     inter = interactions(demo, cfg, gaps)
-    relevant = held_interactions(demo, holding, inter)
+    relevant = debounce(held_interactions(demo, holding, inter), cfg.min_interaction_frames)
     ctx = _Context(
         demo,
         holding,

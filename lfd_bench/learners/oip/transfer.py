@@ -61,9 +61,11 @@ RETREAT_M = 0.08
 """How far an arm backs off along its approach after letting go, then as much again upward."""
 GRIPPER_S = 0.8
 """Seconds to close or open a gripper (the arm holds still meanwhile)."""
-TABLE_GRID_M = 0.01
+TABLE_GRID_M = 0.008
 TABLE_PATCH_M = 0.15
 """Table points within this distance of an object join its grasp obstacles."""
+TABLE_CLEARANCE_M = 0.006
+"""The table obstacle is raised by this much: fingers must stay clear of the top, not graze it."""
 
 
 @dataclass
@@ -132,7 +134,9 @@ class Transfer:
             q[self.qadr[name]] = state.q
         for name, box_pose in self.now.items():
             body = self.boxes[name].body_pose(box_pose)
-            jnt = self.model.body_jntadr[self.model.body_parentid[self.model.body(f"{name}/body").id]]
+            jnt = self.model.body_jntadr[
+                self.model.body_parentid[self.model.body(f"{name}/body").id]
+            ]
             adr = self.model.jnt_qposadr[jnt]
             q[adr : adr + 3] = body.pos
             q[adr + 3 : adr + 7] = body.quat
@@ -169,7 +173,10 @@ class Transfer:
         except PlanningError:
             pass
         q_goal = planner.solve(goal, state.q)
-        low, high = checker.joint_limits
+        low, high = checker.joint_limits()
+        # Continuous joints (forearm and wrist roll) have no limits: sample within a turn.
+        low = np.where(np.isfinite(low), low, state.q - np.pi)
+        high = np.where(np.isfinite(high), high, state.q + np.pi)
         try:
             path = rrt_connect(checker, state.q, q_goal, low, high, self.rng, max_iters=1500)
         except PlanningError as exc:
@@ -188,10 +195,27 @@ class Transfer:
         ticks = np.arange(-TABLE_PATCH_M, TABLE_PATCH_M + 1e-9, TABLE_GRID_M)
         gx, gy = np.meshgrid(ticks, ticks)
         world = np.stack(
-            [gx.ravel() + body.pos[0], gy.ravel() + body.pos[1], np.full(gx.size, self.table_z)],
+            [
+                gx.ravel() + body.pos[0],
+                gy.ravel() + body.pos[1],
+                np.full(gx.size, self.table_z + TABLE_CLEARANCE_M),
+            ],
             axis=1,
         )
         return (world - body.pos) @ body.rotation
+
+    def _neighbour_points(self, obj: str) -> np.ndarray:
+        """Surface points of the other objects near ``obj``, in its body frame (grasp
+        obstacles: the top cup's grasp must not close on the bottom cup too)."""
+        body = self.boxes[obj].body_pose(self.now[obj])
+        out = [np.zeros((0, 3))]
+        for other, box_pose in self.now.items():
+            if other == obj or np.linalg.norm(box_pose.pos - self.now[obj].pos) > 0.3:
+                continue
+            pose = self.boxes[other].body_pose(box_pose)
+            world = self._cloud(other).points @ pose.rotation.T + pose.pos
+            out.append((world - body.pos) @ body.rotation)
+        return np.vstack(out)
 
     def _future_goals(self, program: Program, index: int, arm: str, grasp: Grasp) -> list[Pose]:
         """Box poses the grasped object must take later in the program (for reachability)."""
@@ -201,7 +225,9 @@ class Transfer:
             if isinstance(action, Ungrasp):
                 break
             if isinstance(action, Move):
-                goals.append(self._object_goal(arm, action.reference, action.ee_in_reference, grasp))
+                goals.append(
+                    self._object_goal(arm, action.reference, action.ee_in_reference, grasp)
+                )
             elif isinstance(action, Follow):
                 for ee in (action.trajectory[0], action.trajectory[-1]):
                     goals.append(self._object_goal(arm, action.reference, ee, grasp))
@@ -236,8 +262,9 @@ class Transfer:
                     return k / len(poses)
             return 1.0
 
+        obstacles = np.vstack([self._table_points(obj), self._neighbour_points(obj)])
         tool, score = select_grasp(
-            cloud, GripperGeometry(), self._table_points(obj), demo_wrist, reachable, self.rng,
+            cloud, GripperGeometry(), obstacles, demo_wrist, reachable, self.rng,
             max_reachability_calls=12,
         )  # fmt: skip
         if score.reachable_fraction < 1.0:
@@ -247,9 +274,7 @@ class Transfer:
         state.pinch_in_object = box.in_body.inverse() @ pinch_in_body
         approach = self._move_to(arm, body @ to_pinch_site(pre_grasp(tool)), ignore=[])
         state.q = approach[-1]
-        inward = self._planner(arm).straight_line(
-            self._pinch(arm), body @ pinch_in_body, state.q
-        )
+        inward = self._planner(arm).straight_line(self._pinch(arm), body @ pinch_in_body, state.q)
         state.q = inward[-1]
         state.held, state.demo_grasp = obj, action
         return np.vstack([approach, inward[1:]])
@@ -336,9 +361,7 @@ class Transfer:
         index = [a.name for a in self.robot.arms].index(arm)
         return GripperSegment(f"{arm} gripper", command, GRIPPER_S, arm=index)
 
-    def _synchronised(
-        self, arm_names: list[str], timed: dict, step_index: int
-    ) -> list[ArmSegment]:
+    def _synchronised(self, arm_names: list[str], timed: dict, step_index: int) -> list[ArmSegment]:
         if all(v is None for v in timed.values()):
             return []
         starts = {a: self.arms[a].q if timed[a] is None else timed[a][1][0] for a in arm_names}
