@@ -64,7 +64,7 @@ class ObjectSpec:
     a drop of water (without it, frictionless drops slide out of a tilted bottle as a jet)."""
     rests_in: str | None = None
     """For a nested object (a cup in a cup): the object it starts inside. It is placed on that
-    object's ``nest`` site, and a depth camera, which sees the stack as one shape, finds it there."""
+    object's ``nest`` site; a depth camera sees the stack as one shape and finds it there."""
 
     @property
     def is_particles(self) -> bool:

@@ -170,6 +170,11 @@ class TrackerConfig:
     """Metres of error at which the supervising person corrects a frame (an offset visible in
     the overlay of model and point cloud)."""
 
+    nested_position_tolerance: float = 0.005
+    """Metres of error at which the person corrects a *nested* object's frame: two nested cups
+    are 3.5 cm apart, so a 2 cm slip swaps them; the paper's supervisor fixed the unstack-cups
+    track in 74 of 116 frames, i.e. kept it pinned (our reading)."""
+
     rotation_tolerance: float = math.radians(10.0)
     """Radians of orientation error at which the person corrects a frame."""
 
@@ -186,7 +191,7 @@ class TrackerConfig:
     def validate(self) -> None:
         """Raise ``ValueError`` naming the field if any value is outside its valid range."""
         positive = {"frame_rate", "drift_correlation_time", "recovery_time", "reference_size"}
-        positive |= {"position_tolerance", "rotation_tolerance"}
+        positive |= {"position_tolerance", "nested_position_tolerance", "rotation_tolerance"}
         at_least_one = {"max_size_factor", "nested_factor"}
         for f in fields(self):
             value = getattr(self, f.name)
@@ -502,7 +507,8 @@ def _track_one(
         rep_p = drift_p + pos_noise[k]
         rep_r = drift_r + rot_noise[k]
         raw_pos[k], raw_rot[k] = rep_p, rep_r
-        off = math.hypot(*rep_p) > tol_p or (check_rotation and math.hypot(*rep_r) > tol_r)
+        tol_k = cfg.nested_position_tolerance if nested[k] else tol_p
+        off = math.hypot(*rep_p) > tol_k or (check_rotation and math.hypot(*rep_r) > tol_r)
         if off:
             corrected[k] = True
             drift_p, drift_r = fix_pos[k].copy(), fix_rot[k].copy()

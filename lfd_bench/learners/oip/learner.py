@@ -52,6 +52,7 @@ def observed_demo(demo: Demonstration) -> ObservedDemo:
             },
             objects={n: demo.stream(f"object/{n}").x for n in names},
             object_extents=extents,
+            corrected={n: demo.stream(f"corrected/{n}").x for n in names},
         )
     except ValueError as exc:
         raise InvalidDemoFileError(f"demonstration of {demo.task}: {exc}") from None
@@ -92,7 +93,12 @@ class OipLearner:
                 f"oip learns from exactly one demonstration, got {len(demos)}"
             )
         demo = demos[0]
-        program = synthesize(observed_demo(demo), task.id)
+        try:
+            program = synthesize(observed_demo(demo), task.id)
+        except ValueError as exc:  # the perceived streams make no valid program
+            raise InvalidDemoFileError(
+                f"demonstration of {task.id} gives no valid program: {exc}"
+            ) from None
         starts = {
             n: Pose.from_array(np.asarray(v, dtype=float))
             for n, v in demo.meta.get("start_poses", {}).items()

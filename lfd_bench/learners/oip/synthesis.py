@@ -86,6 +86,9 @@ class ObservedDemo:
     hand_min_dist: Mapping[str, Mapping[str, np.ndarray]]
     objects: Mapping[str, np.ndarray]
     object_extents: Mapping[str, np.ndarray]
+    corrected: Mapping[str, np.ndarray] = field(default_factory=dict)
+    """Per object, the (T,) frames the supervising person corrected (missing: none). A
+    correction re-initialises the tracker there, so the pose's jump is no motion of the object."""
 
     def __post_init__(self) -> None:
         t = _array(self.t, "t", (None,))
@@ -114,6 +117,12 @@ class ObservedDemo:
         object.__setattr__(self, "object_extents", extents)
         object.__setattr__(self, "hand_points_near", counts)
         object.__setattr__(self, "hand_min_dist", dists)
+        fixed = {k: np.zeros(n, dtype=bool) for k in objects}
+        for k, v in self.corrected.items():
+            if k not in objects:
+                raise ValueError(f"corrected names unknown object {k!r}")
+            fixed[k] = _array(v, f"corrected[{k!r}]", (n,)).astype(bool)
+        object.__setattr__(self, "corrected", fixed)
 
     @property
     def n_frames(self) -> int:
@@ -256,6 +265,8 @@ def detect_holding(
     n = demo.n_frames
     moved = {
         k: np.concatenate([[0.0], np.linalg.norm(np.diff(p[:, :3], axis=0), axis=1)])
+        # A corrected frame's jump is the person re-placing the model, not the object moving.
+        * ~demo.corrected[k]
         for k, p in demo.objects.items()
     }
     near = {
@@ -288,9 +299,11 @@ def _grasp_candidate(
     moved: Mapping[str, np.ndarray],
     taken: set[str],
 ) -> str | None:
-    """The object a free hand grasps at frame ``f``: of those that qualify, the nearest wrist."""
+    """The object a free hand grasps at frame ``f``: of those that qualify, one the hand's points
+    touch before one that only moved (a drifting track also "moves"; our tie-break, where the
+    authors' code takes the first), then the nearest wrist."""
     candidates = [
-        (near[k][f], k)
+        (demo.hand_points_near[arm][k][f] < cfg.touching_points, near[k][f], k)
         for k in demo.names
         if k not in taken
         and near[k][f] <= cfg.close_to_wrist
@@ -299,7 +312,7 @@ def _grasp_candidate(
             or demo.hand_points_near[arm][k][f] >= cfg.touching_points
         )
     ]
-    return min(candidates)[1] if candidates else None
+    return min(candidates)[2] if candidates else None
 
 
 def _released(

@@ -180,7 +180,8 @@ class Transfer:
         try:
             path = rrt_connect(checker, state.q, q_goal, low, high, self.rng, max_iters=1500)
         except PlanningError as exc:
-            raise PlanningError(f"{arm} arm: no path to {np.round(goal.pos, 3).tolist()} ({exc})")
+            where = np.round(goal.pos, 3).tolist()
+            raise PlanningError(f"{arm} arm: no path to {where} ({exc})") from None
         self.report.rrt_moves += 1
         return path
 
@@ -243,8 +244,11 @@ class Transfer:
         demo_wrist = box.in_body @ action.ee_in_object
         futures = self._future_goals(program, index, arm, action)
         planner = self._planner(arm)
+        checker = self._checker(arm, ignore=[obj])
 
         def reachable(tool_in_body: Pose) -> float:
+            """Prefix of the grasp's poses the arm reaches: pre-grasp and grasp without
+            collision, then each later pose of the held object (relaxed for round ones)."""
             pinch_in_body = to_pinch_site(tool_in_body)
             pinch_in_box = box.in_body.inverse() @ pinch_in_body
             poses = [body @ to_pinch_site(pre_grasp(tool_in_body)), body @ pinch_in_body]
@@ -255,6 +259,8 @@ class Transfer:
                 for option in options:
                     try:
                         q = planner.solve(option, q, max_iters=60)
+                        if k < 2 and not checker.is_free(q):
+                            continue
                         break
                     except PlanningError:
                         continue

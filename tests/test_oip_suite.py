@@ -1,0 +1,142 @@
+"""The oip suite end to end: the observed person's demonstration, its program, transfer, errors.
+
+Demonstrations are recorded once per module (each is a 10-20 s physics run filmed at 15 Hz);
+programs must list the paper's action sequence for the task (seeds/001, VII-A), trials must
+succeed through the real physics, and bad inputs must give a clear error or a recorded failure.
+"""
+
+from __future__ import annotations
+
+import os
+
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+import json  # noqa: E402
+import subprocess  # noqa: E402
+import sys  # noqa: E402
+from functools import cache  # noqa: E402
+
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+
+from lfd_bench.demo.record import Demonstration  # noqa: E402
+from lfd_bench.exceptions import InvalidDemoFileError, PlanningError  # noqa: E402
+from lfd_bench.geometry import Pose  # noqa: E402
+from lfd_bench.harness.suites import get_suite  # noqa: E402
+from lfd_bench.harness.trial import TrialSpec, run_trial, trial_seed  # noqa: E402
+from lfd_bench.learners.base import get_learner  # noqa: E402
+from lfd_bench.learners.oip.program import Follow, Grasp, Move, Program, Ungrasp  # noqa: E402
+from lfd_bench.sim.scene import scene_for  # noqa: E402
+from lfd_bench.tasks import get_task  # noqa: E402
+
+SEED = 20170529
+
+
+@cache
+def demo(task_id: str) -> Demonstration:
+    return get_suite("oip").record(scene_for(task_id), SEED)
+
+
+@cache
+def skill(task_id: str):
+    return get_learner("oip").fit([demo(task_id)], get_task(task_id))
+
+
+def sequence(program: Program, arm: str) -> list[str]:
+    """One arm's actions in order, consecutive move/follow to the same reference merged into
+    'carry' (a carry may be split where the object starts interacting with its reference)."""
+    names = {Grasp: "grasp", Move: "carry", Follow: "carry", Ungrasp: "ungrasp"}
+    out: list[str] = []
+    for step in program.steps:
+        action = step.action(arm)
+        if action is None:
+            continue
+        name = names[type(action)]
+        if not (out and out[-1] == name == "carry"):
+            out.append(name)
+    return out
+
+
+@pytest.mark.parametrize(
+    ("task_id", "arm", "reference"),
+    [
+        ("oip/reposition-object-v1", "right", "chips"),  # the object is its own reference
+        ("oip/drop-ball-v1", "right", "bowl"),
+        ("oip/stack-bowl-v1", "right", "plate"),
+    ],
+)
+def test_program_is_grasp_carry_ungrasp(task_id: str, arm: str, reference: str) -> None:
+    program = skill(task_id).program
+    assert sequence(program, arm) == ["grasp", "carry", "ungrasp"], program.listing()
+    other = "left" if arm == "right" else "right"
+    assert sequence(program, other) == []
+    carries = [s.action(arm) for s in program.steps if isinstance(s.action(arm), Move | Follow)]
+    assert carries[-1].reference == reference
+
+
+def test_demonstration_is_filmed_and_perceived_not_copied() -> None:
+    d = demo("oip/drop-ball-v1")
+    assert 100 <= d.meta["frames"] <= 400  # the paper: 116-325 frames per demonstration
+    assert d.meta["task_success"], d.meta["task_failure"]
+    seen, truth = d.stream("object/ball").x, d.stream("truth/object/ball").x
+    err = np.linalg.norm(seen[:, :3] - truth[:, :3], axis=1)
+    assert 0.0 < err.mean() < 0.02  # perceived with noise and drift, corrected within 2 cm
+    hand = d.stream("hand_points/right/ball").x
+    assert hand.max() >= 80  # the hand mask really touches the ball while holding it
+    assert d.stream("hand_points/left/ball").x.max() < 80
+
+
+def test_trials_succeed_in_the_physics_and_repeat() -> None:
+    task_id = "oip/reposition-object-v1"
+    data = skill(task_id).to_dict()
+    specs = [TrialSpec(task_id, "oip", data, i, trial_seed(SEED, i), "depth") for i in range(2)]
+    results = [run_trial(s)[0] for s in specs]
+    assert all(r.success for r in results), [r.failure for r in results]
+    again = run_trial(specs[0])[0]
+    assert again.metrics == results[0].metrics
+
+
+def test_unreachable_placement_is_a_plan_failure_not_a_crash() -> None:
+    task_id = "oip/drop-ball-v1"
+    sk = skill(task_id)
+    scene = scene_for(task_id)
+    from lfd_bench.harness.trial import prepare
+
+    prepare(scene, 0)
+    from lfd_bench.learners.base import PlanningContext
+
+    ctx = PlanningContext(
+        scene.task, None, scene.arm_q(), model=scene.model, qpos=scene.data.qpos.copy(),
+        table_z=scene.table_z,
+    )  # fmt: skip
+    far = {n: scene.object_pose(n) for n in ("ball", "bowl")}
+    far["bowl"] = Pose(far["bowl"].pos + np.array([0.9, 0.0, 0.0]), far["bowl"].quat)
+    with pytest.raises(PlanningError):
+        sk.plan(far, ctx, np.random.default_rng(0))
+
+
+def test_bad_demonstration_file_is_one_line_error(tmp_path) -> None:
+    good = demo("oip/reposition-object-v1")
+    path = good.save(tmp_path / "demo.npz")
+    with open(path, "r+b") as f:  # truncate: a half-written file
+        f.truncate(path.stat().st_size // 2)
+    proc = subprocess.run(
+        [sys.executable, "-m", "lfd_bench.cli", "fit", str(path), "--learner", "oip",
+         "--out", str(tmp_path / "s.json")],
+        capture_output=True, text=True, timeout=300,
+    )  # fmt: skip
+    assert proc.returncode == 2
+    assert "Traceback" not in proc.stderr
+    assert "demo.npz" in proc.stderr
+
+
+def test_kinesthetic_demo_is_refused_by_oip() -> None:
+    kin = get_suite("kinesthetic").record(scene_for("kinesthetic/pick-place-block-v1"), 0)
+    with pytest.raises(InvalidDemoFileError, match="observed"):
+        get_learner("oip").fit([kin], get_task("oip/reposition-object-v1"))
+
+
+def test_program_round_trips_through_json() -> None:
+    program = skill("oip/stack-bowl-v1").program
+    again = Program.from_dict(json.loads(json.dumps(program.to_dict())))
+    assert again == program
