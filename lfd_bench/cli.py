@@ -198,9 +198,12 @@ def _cmd_fit(args: argparse.Namespace) -> int:
 
 def _print_table(summary: dict[str, Any], suite: str) -> None:
     from lfd_bench.harness.suites import get_suite
-    from lfd_bench.harness.tables import format_failures, format_table
+    from lfd_bench.harness.tables import format_failures, format_table, format_totals
 
     print(format_table(summary["results"], list(get_suite(suite).columns)))
+    totals = format_totals(summary["results"])
+    if totals:
+        print(totals)
     failures = format_failures(summary["results"])
     if failures:
         print("\n" + failures)

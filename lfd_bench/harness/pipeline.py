@@ -6,15 +6,19 @@ can be inspected and resumed; a resumed run reuses them instead of demonstrating
 
 from __future__ import annotations
 
+import multiprocessing
 import secrets
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+from tqdm import tqdm
 
 from lfd_bench.demo.record import Demonstration, load_demonstration
-from lfd_bench.exceptions import InvalidArgumentError
+from lfd_bench.exceptions import InvalidArgumentError, LfdBenchError
 from lfd_bench.harness.results import TrialResult, json_safe, summarize
 from lfd_bench.harness.runner import run_trials
 from lfd_bench.harness.store import TrialStore
@@ -54,6 +58,7 @@ def prepare_task(
     out_dir: Path,
     skill_file: Path | None = None,
     reuse: bool = False,
+    demo: Demonstration | None = None,
 ) -> Prepared:
     """Demonstrate once and fit each learner on it.
 
@@ -62,7 +67,9 @@ def prepare_task(
     overwrites any leftovers of a run that died before its first trial.
     """
     demo_path = out_dir / "demos" / f"{_safe(task.id)}.npz"
-    if reuse and demo_path.is_file():
+    if demo is not None:
+        pass  # recorded (and saved) by record_demos
+    elif reuse and demo_path.is_file():
         demo = load_demonstration(demo_path)
     else:
         demo = record_demo(task, demo_seed)
@@ -80,6 +87,40 @@ def prepare_task(
             save_skill(skill, name, task, path)
         skills[name] = skill.to_dict()
     return Prepared(task, demo, skills)
+
+
+def _record_and_save(task_id: str, seed: int, path: str) -> str:
+    """Process-pool entry point: record one task's demonstration into ``path``."""
+    record_demo(get_task(task_id), seed).save(path)
+    return path
+
+
+def record_demos(
+    tasks: list[TaskSpec], seed: int, out_dir: Path, workers: int, reuse: bool, quiet: bool
+) -> dict[str, Demonstration]:
+    """Every task's demonstration, recorded on ``workers`` processes (a filmed demonstration
+    takes 10-40 s); with ``reuse`` the run's own files are read back instead."""
+    paths = {t.id: out_dir / "demos" / f"{_safe(t.id)}.npz" for t in tasks}
+    todo = [t.id for t in tasks if not (reuse and paths[t.id].is_file())]
+    bar = tqdm(total=len(tasks), initial=len(tasks) - len(todo), desc="demonstrations",
+               unit="demo", disable=quiet, dynamic_ncols=True)  # fmt: skip
+    try:
+        if workers <= 1 or len(todo) <= 1:
+            for task_id in todo:
+                _record_and_save(task_id, seed, str(paths[task_id]))
+                bar.update(1)
+        else:
+            ctx = multiprocessing.get_context("spawn")
+            with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
+                futures = [pool.submit(_record_and_save, t, seed, str(paths[t])) for t in todo]
+                for future in as_completed(futures):
+                    future.result()
+                    bar.update(1)
+    except BrokenProcessPool:
+        raise LfdBenchError("a worker process died while recording demonstrations") from None
+    finally:
+        bar.close()
+    return {t.id: load_demonstration(paths[t.id]) for t in tasks}
 
 
 def trial_specs(
@@ -215,7 +256,13 @@ def reproduce_suite(
         "trials": trials,
     }
     store = TrialStore(out_dir, config, resume)
-    prepared = [prepare_task(t, list(suite.learners), master, out_dir, reuse=resume) for t in tasks]
+    for path in (out_dir / "demos", out_dir / "skills"):
+        path.mkdir(parents=True, exist_ok=True)
+    demos = record_demos(tasks, master, out_dir, workers, resume, quiet)
+    prepared = [
+        prepare_task(t, list(suite.learners), master, out_dir, reuse=resume, demo=demos[t.id])
+        for t in tasks
+    ]
     specs = [
         s
         for p in prepared

@@ -60,7 +60,7 @@ SUITES: dict[str, SuiteSpec] = {
         learners=("oip",),
         record=_observed_recorder,
         columns=(
-            MetricColumn("plan_found", "Plans", None, ".0f"),
+            MetricColumn("plan_found", "Plans", "plans_found", ".0f"),
             MetricColumn("demo_frames", "Frames", "demo_frames", ".0f"),
             MetricColumn("corrected_frames", "Corrected", "corrected_frames", ".0f"),
             MetricColumn("pose_error_mm", "Pose err", None, ".1f", "mm"),

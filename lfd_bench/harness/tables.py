@@ -14,7 +14,7 @@ from typing import Any
 
 from lfd_bench.evaluation.stats import wilson_interval
 
-__all__ = ["MetricColumn", "format_failures", "format_table"]
+__all__ = ["MetricColumn", "format_failures", "format_table", "format_totals"]
 
 MISSING = "–"
 _GAP = "  "
@@ -144,3 +144,31 @@ def format_failures(rows: list[dict]) -> str:
         lines += [f"  {str(count).rjust(width)}  {reason}" for reason, count in ordered]
         blocks.append("\n".join(lines))
     return "\n".join(blocks)
+
+
+def format_totals(rows: list[dict]) -> str:
+    """One line per learner over all its tasks: successes (and plans found, where the trials
+    report it) beside the paper's totals, as the OIP paper's "36 out of 40" reads.
+
+    Returns ``""`` for a single task, where the table already says it all."""
+    learners = sorted({r["learner"] for r in rows})
+    lines = []
+    for learner in learners:
+        group = [r for r in rows if r["learner"] == learner]
+        if len(group) < 2:
+            continue
+        k = sum(int(r["successes"]) for r in group)
+        n = sum(int(r["trials"]) for r in group)
+        text = f"Total {learner}: {k}/{n}"
+        papers = [r.get("paper") or {} for r in group]
+        if all(isinstance(p.get("successes"), int) for p in papers):
+            pk = sum(p["successes"] for p in papers)
+            pn = sum(int(p.get("trials", 0)) for p in papers)
+            text += f" (paper {pk}/{pn})"
+        plans = [(r.get("metrics") or {}).get("plan_found") for r in group]
+        if all(isinstance(v, (int, float)) for v in plans):
+            text += f", plans found {sum(plans):.0f}/{n}"
+            if all(isinstance(p.get("plans_found"), int) for p in papers):
+                text += f" (paper {sum(p['plans_found'] for p in papers)}/{pn})"
+        lines.append(text)
+    return "\n".join(lines)

@@ -147,7 +147,10 @@ class DepthPerception:
         for obj in scene.task.rigid_objects:
             if obj.rests_in is not None:
                 continue
-            model = model_from_geoms(scene.model, f"{obj.name}/body", name=obj.name)
+            round_ = obj.yaw_symmetry == 0  # a ring of wall boxes is round, if not axial
+            model = model_from_geoms(
+                scene.model, f"{obj.name}/body", name=obj.name, radially_symmetric=round_
+            )
             if obj.name in nested:  # the stack, as the camera sees it
                 inner = model_from_geoms(scene.model, f"{nested[obj.name]}/body")
                 on = scene.nest_pose(Pose.identity(), nested[obj.name])
@@ -165,6 +168,9 @@ class DepthPerception:
         cam_R, cam_p = camera_extrinsics(m, d, task.camera)
         points = depth_to_points(depth, camera_intrinsics(m, task.camera, w, h), cam_R, cam_p)
         found = localize_objects(points, self._models[id(m)], rng, demo_placement(task))
+        for obj in task.rigid_objects:  # a round object has no heading: it takes the world's
+            if obj.yaw_symmetry == 0 and obj.name in found:
+                found[obj.name] = Pose(found[obj.name].pos, yaw_quat(0.0))
         for obj in task.rigid_objects:
             if obj.rests_in is not None and obj.rests_in in found:
                 found[obj.name] = scene.nest_pose(found[obj.rests_in], obj.name)

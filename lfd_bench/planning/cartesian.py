@@ -39,6 +39,9 @@ ACCEPT_POS = 1e-3
 ACCEPT_ROT = 1e-2
 """... and 0.01 rad; beyond that :class:`PlanningError`."""
 MAX_JUMP = 0.3
+SPLIT = 4
+SPLIT_DEPTH = 2
+"""A jumping span is split into SPLIT steps, at most SPLIT_DEPTH times over."""
 """Largest change (rad or m) of any joint between consecutive waypoints: more is a branch flip."""
 ANGLE_SPACING = 0.1
 """Largest rotation (rad) between consecutive waypoints of a straight line."""
@@ -186,26 +189,54 @@ class CartesianPlanner:
     # ----------------------------------------------------------------------------------------
 
     def _track(self, targets: list[Pose], q_init: np.ndarray, what: str) -> np.ndarray:
+        """Joints at every target, warm-started from the previous one. Where consecutive
+        solutions differ by more than ``max_jump`` the span is split (up to twice, into 4 and
+        then 16 steps) before it counts as a branch flip: near a redundant arm's awkward poses a
+        smooth motion can need a big joint step over a small Cartesian one. The solutions at the
+        split points join the path, so it stays continuous."""
         q = self._joints(q_init)
-        out = np.empty((len(targets), len(self.qadr)))
+        out: list[np.ndarray] = []
         for i, target in enumerate(targets):
-            q_new, pos_err, rot_err = self._solve(target, q, max_iters=100)
-            if pos_err > ACCEPT_POS or rot_err > ACCEPT_ROT:
-                raise PlanningError(
-                    f"Cartesian {what} of {self.site} fails at waypoint {i}/{len(targets) - 1} "
-                    f"{np.round(target.pos, 3).tolist()}: residual {pos_err * 1000:.1f} mm, "
-                    f"{np.degrees(rot_err):.1f} deg"
-                )
-            if i > 0:
-                jump = np.abs(q_new - q)
-                j = int(np.argmax(jump))
-                if jump[j] > self.max_jump:
-                    raise PlanningError(
-                        f"Cartesian {what} of {self.site} jumps at waypoint {i}/{len(targets) - 1}:"
-                        f" joint {self.joint_names[j]} moves {jump[j]:.2f} > {self.max_jump} "
-                        "(branch flip)"
-                    )
-            out[i] = q = q_new
+            where = f"Cartesian {what} of {self.site} at waypoint {i}/{len(targets) - 1}"
+            if i == 0:
+                q = self._accept(target, q, where)
+                out.append(q)
+                continue
+            steps = self._span(targets[i - 1], target, q, where, depth=0)
+            out.extend(steps)
+            q = steps[-1]
+        return np.asarray(out)
+
+    def _accept(self, target: Pose, q0: np.ndarray, where: str) -> np.ndarray:
+        q, pos_err, rot_err = self._solve(target, q0, max_iters=100)
+        if pos_err > ACCEPT_POS or rot_err > ACCEPT_ROT:
+            raise PlanningError(
+                f"{where.replace(' at ', ' fails at ')} {np.round(target.pos, 3).tolist()}: "
+                f"residual {pos_err * 1000:.1f} mm, {np.degrees(rot_err):.1f} deg"
+            )
+        return q
+
+    def _span(
+        self, start: Pose, goal: Pose, q: np.ndarray, where: str, depth: int
+    ) -> list[np.ndarray]:
+        """Solutions from ``start`` (solved as ``q``) to ``goal``, split where a joint jumps."""
+        q_new = self._accept(goal, q, where)
+        jump = np.abs(q_new - q)
+        j = int(np.argmax(jump))
+        if jump[j] <= self.max_jump:
+            return [q_new]
+        if depth >= SPLIT_DEPTH:
+            raise PlanningError(
+                f"{where.replace(' at ', ' jumps at ')}: joint {self.joint_names[j]} moves "
+                f"{jump[j]:.2f} > {self.max_jump} (branch flip)"
+            )
+        out: list[np.ndarray] = []
+        prev = start
+        for k in range(1, SPLIT + 1):
+            u = k / SPLIT
+            mid = Pose(start.pos + u * (goal.pos - start.pos), slerp(start.quat, goal.quat, u))
+            out.extend(self._span(prev, mid, q, where, depth + 1))
+            q, prev = out[-1], mid
         return out
 
     def _solve(

@@ -61,10 +61,18 @@ RETREAT_M = 0.08
 """How far an arm backs off along its approach after letting go, then as much again upward."""
 GRIPPER_S = 0.8
 """Seconds to close or open a gripper (the arm holds still meanwhile)."""
+DEMO_WRIST_RADIUS_M = 0.08
+"""Grasp candidates keep their palm within this distance of the demonstrated wrist. The
+authors' planner cuts at 0.4 m and leaves the rest to the -4000 d^2 term; with our denser
+surface clouds the antipodal counts of a top grasp then outweigh a demonstrated side grasp of a
+cup (which the paper says its planner copied), so we keep the grasp close to the
+demonstration."""
+PUT_DOWN_CLEARANCE_M = 0.002
+"""A carried object's goal keeps its bottom at least this far above the table top."""
 TABLE_GRID_M = 0.008
 TABLE_PATCH_M = 0.15
 """Table points within this distance of an object join its grasp obstacles."""
-TABLE_CLEARANCE_M = 0.006
+TABLE_CLEARANCE_M = 0.01
 """The table obstacle is raised by this much: fingers must stay clear of the top, not graze it."""
 
 
@@ -174,9 +182,10 @@ class Transfer:
             pass
         q_goal = planner.solve(goal, state.q)
         low, high = checker.joint_limits()
-        # Continuous joints (forearm and wrist roll) have no limits: sample within a turn.
-        low = np.where(np.isfinite(low), low, state.q - np.pi)
-        high = np.where(np.isfinite(high), high, state.q + np.pi)
+        # Continuous joints (forearm and wrist roll) have no limits: sample within a turn of
+        # both ends.
+        low = np.where(np.isfinite(low), low, np.minimum(state.q, q_goal) - np.pi)
+        high = np.where(np.isfinite(high), high, np.maximum(state.q, q_goal) + np.pi)
         try:
             path = rrt_connect(checker, state.q, q_goal, low, high, self.rng, max_iters=1500)
         except PlanningError as exc:
@@ -271,7 +280,7 @@ class Transfer:
         obstacles = np.vstack([self._table_points(obj), self._neighbour_points(obj)])
         tool, score = select_grasp(
             cloud, GripperGeometry(), obstacles, demo_wrist, reachable, self.rng,
-            max_reachability_calls=12,
+            max_reachability_calls=12, max_wrist_distance=DEMO_WRIST_RADIUS_M,
         )  # fmt: skip
         if score.reachable_fraction < 1.0:
             raise PlanningError(f"no reachable grasp of {obj} for the {arm} arm")
@@ -290,7 +299,15 @@ class Transfer:
         return self.start[reference] if reference == state.held else self.now[reference]
 
     def _object_goal(self, arm: str, reference: str, ee_in_ref: Pose, grasp: Grasp) -> Pose:
-        return self._ref_pose(arm, reference) @ object_in_reference(ee_in_ref, grasp.ee_in_object)
+        goal = self._ref_pose(arm, reference) @ object_in_reference(ee_in_ref, grasp.ee_in_object)
+        # Nothing goes through the table the system sees: a put-down pose that tracker noise
+        # left a millimetre or two low is lifted onto the top.
+        extent = self.boxes[grasp.object].extent
+        half_z = 0.5 * float(np.abs(goal.rotation) @ extent @ np.array([0.0, 0.0, 1.0]))
+        low = self.table_z + PUT_DOWN_CLEARANCE_M - (goal.pos[2] - half_z)
+        if low > 0:
+            goal = Pose(goal.pos + np.array([0.0, 0.0, low]), goal.quat)
+        return goal
 
     def _carry(self, arm: str, action: Move) -> np.ndarray:
         state = self.arms[arm]
@@ -310,7 +327,10 @@ class Transfer:
         planner = self._planner(arm)
         lead = self._move_to(arm, pinches[0], ignore=[state.held])
         state.q = lead[-1]
-        path = planner.follow(pinches, state.q)
+        try:
+            path = planner.follow(pinches, state.q)
+        except PlanningError:  # a branch flip between sparse waypoints: track more densely
+            path = planner.follow(pinches, state.q, spacing=0.01, angle_spacing=0.03)
         state.q = path[-1]
         self.now[state.held] = goals[-1]
         return np.vstack([lead, path[1:]]), float(action.times[-1] - action.times[0])
