@@ -150,6 +150,12 @@ def _placed(scene: Scene, obj: str, max_tilt_deg: float, clearance: float) -> st
     return None
 
 
+def _lifted(scene: Scene, obj: str) -> float:
+    """How high above its start the object has been during the trial (0 before any trial)."""
+    start = scene.start_poses.get(obj)
+    return float(scene.peak_height.get(obj, 0.0) - start.pos[2]) if start else 0.0
+
+
 def _moved(scene: Scene, obj: str) -> float:
     start = scene.start_poses.get(obj)
     return float(np.linalg.norm(scene.object_pose(obj).pos - start.pos)) if start else 0.0
@@ -226,13 +232,14 @@ def placed_back(
     objects: list[str],
     max_tilt_deg: float,
     clearance: float,
-    min_moved: float = 0.0,
+    min_lift: float = 0.0,
     particles: str | None = None,
     target: str | None = None,
     min_fraction: float = 0.0,
 ) -> Outcome:
-    """Stir and pour: every object used is back on the table, upright and let go of; optionally
-    a share of the particles reached ``target``."""
+    """Stir and pour: every object used was picked up (lifted at least ``min_lift`` during the
+    trial), is back on the table, upright and let go of; optionally a share of the particles
+    reached ``target``."""
     metrics: dict[str, float] = {}
     if particles is not None and target is not None:
         names = scene.particle_names(particles)
@@ -242,7 +249,8 @@ def placed_back(
         metrics["poured_fraction"] = inside / len(names)
     for obj in objects:
         metrics[f"moved_m/{obj}"] = _moved(scene, obj)
-        if metrics[f"moved_m/{obj}"] < min_moved:
+        metrics[f"lifted_m/{obj}"] = _lifted(scene, obj)
+        if metrics[f"lifted_m/{obj}"] < min_lift:
             return False, f"{obj} never picked up", metrics
         why = _placed(scene, obj, max_tilt_deg, clearance)
         if why is not None:

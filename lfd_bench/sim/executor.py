@@ -80,6 +80,8 @@ class Executor:
             trace.t.append(float(s.data.time))
             trace.tcp.append(s.data.site_xpos[s.tcp_site].copy())
             trace.q.append(s.arm_q())
+            for name, top in s.peak_height.items():
+                s.peak_height[name] = max(top, float(s.data.qpos[s.objects[name].qpos + 2]))
             if self.on_sample is not None:
                 self.on_sample(s)
 

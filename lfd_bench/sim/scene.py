@@ -167,6 +167,8 @@ class Scene:
                 body = m.body_parentid[m.body(f"{name}/body").id]
                 jnt = m.body_jntadr[body]
                 self.objects[name] = BodyHandle(body, m.jnt_qposadr[jnt], m.jnt_dofadr[jnt])
+        self.start_poses: dict[str, Pose] = {}
+        self.peak_height: dict[str, float] = {}
         self.home()
 
     def _root_body(self, prefix: str) -> int:
@@ -230,6 +232,8 @@ class Scene:
         self.data.time = 0.0
         self.start_poses = {o.name: self.object_pose(o.name) for o in self.task.rigid_objects}
         """Where each object stood when the trial started (after settling)."""
+        self.peak_height = {n: float(p.pos[2]) for n, p in self.start_poses.items()}
+        """Highest each object has been since the start (updated by the executor's trace)."""
 
     @property
     def settle_steps(self) -> int:

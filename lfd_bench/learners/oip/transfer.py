@@ -57,6 +57,8 @@ from lfd_bench.planning.retime import retime, synchronise
 from lfd_bench.planning.rrt import rrt_connect
 from lfd_bench.sim.robots import RobotSpec
 
+IK_RESTARTS = 6
+"""Random restarts of IK when the warm-started solution collides."""
 RETREAT_M = 0.08
 """How far an arm backs off along its approach after letting go, then as much again upward."""
 GRIPPER_S = 0.8
@@ -180,7 +182,7 @@ class Transfer:
                 return path
         except PlanningError:
             pass
-        q_goal = planner.solve(goal, state.q)
+        q_goal = self._solve_free(arm, goal, state.q, checker)
         low, high = checker.joint_limits()
         # Continuous joints (forearm and wrist roll) have no limits: sample within a turn of
         # both ends.
@@ -193,6 +195,31 @@ class Transfer:
             raise PlanningError(f"{arm} arm: no path to {where} ({exc})") from None
         self.report.rrt_moves += 1
         return path
+
+    def _solve_free(
+        self, arm: str, goal: Pose, q0: np.ndarray, checker: CollisionChecker, max_iters: int = 100
+    ) -> np.ndarray:
+        """Joints reaching ``goal`` without collision: IK warm-started from ``q0`` first, then
+        from random configurations (the arm's other branches: elbow up instead of the forearm
+        on the table). Raises :class:`PlanningError` when none is free."""
+        planner = self._planner(arm)
+        low, high = checker.joint_limits()
+        low = np.where(np.isfinite(low), low, q0 - np.pi)
+        high = np.where(np.isfinite(high), high, q0 + np.pi)
+        seeds = [q0] + [self.rng.uniform(low, high) for _ in range(IK_RESTARTS)]
+        reached = False
+        for seed in seeds:
+            try:
+                q = planner.solve(goal, seed, max_iters=max_iters)
+            except PlanningError:
+                continue
+            reached = True
+            if checker.is_free(q):
+                return q
+        where = np.round(goal.pos, 3).tolist()
+        if reached:
+            raise PlanningError(f"{arm} arm: every IK solution at {where} is in collision")
+        raise PlanningError(f"{arm} arm: IK does not reach {where}")
 
     def _cloud(self, obj: str) -> SurfaceCloud:
         if obj not in self.clouds:
@@ -267,9 +294,10 @@ class Transfer:
                 options = relaxed_yaw_options(pose, round_obj) if k >= 2 else [pose]
                 for option in options:
                     try:
-                        q = planner.solve(option, q, max_iters=60)
-                        if k < 2 and not checker.is_free(q):
-                            continue
+                        if k < 2:  # the approach must be free; later poses only reachable
+                            q = self._solve_free(arm, option, q, checker, max_iters=60)
+                        else:
+                            q = planner.solve(option, q, max_iters=60)
                         break
                     except PlanningError:
                         continue
@@ -283,13 +311,16 @@ class Transfer:
             max_reachability_calls=12, max_wrist_distance=DEMO_WRIST_RADIUS_M,
         )  # fmt: skip
         if score.reachable_fraction < 1.0:
-            raise PlanningError(f"no reachable grasp of {obj} for the {arm} arm")
+            raise PlanningError(
+                f"no reachable grasp of {obj} for the {arm} arm (best reaches "
+                f"{score.reachable_fraction:.0%} of its {len(futures) + 2} poses)"
+            )
         self.report.grasps[obj] = float(score.total)
         pinch_in_body = to_pinch_site(tool)
         state.pinch_in_object = box.in_body.inverse() @ pinch_in_body
         approach = self._move_to(arm, body @ to_pinch_site(pre_grasp(tool)), ignore=[])
         state.q = approach[-1]
-        inward = self._planner(arm).straight_line(self._pinch(arm), body @ pinch_in_body, state.q)
+        inward = self._move_to(arm, body @ pinch_in_body, ignore=[obj])
         state.q = inward[-1]
         state.held, state.demo_grasp = obj, action
         return np.vstack([approach, inward[1:]])
