@@ -74,6 +74,57 @@ def test_program_is_grasp_carry_ungrasp(task_id: str, arm: str, reference: str) 
     assert carries[-1].reference == reference
 
 
+@pytest.mark.parametrize(
+    ("task_id", "arms"),
+    [
+        # Two-arm tasks: each arm grasps its object, carries it relative to the right
+        # reference, lets go (seeds/001, VII-A 5-8).
+        (
+            "oip/arrange-boxes-v1",
+            {"left": ("box_steady", None), "right": ("box_pushed", "box_steady")},
+        ),
+        ("oip/place-setting-v1", {"left": ("bowl", "plate"), "right": ("cup", "plate")}),
+        ("oip/stir-and-pour-v1", {"left": ("tool", "tool"), "right": ("cup", "skillet")}),
+        ("oip/unstack-cups-v1", {"left": ("cup_bottom", None), "right": ("cup_top", "cup_bottom")}),
+    ],
+)
+def test_bimanual_programs(task_id: str, arms: dict) -> None:
+    program = skill(task_id).program
+    for arm, (obj, reference) in arms.items():
+        seq = sequence(program, arm)
+        assert seq[0] == "grasp" and seq[-1] == "ungrasp", program.listing()
+        grasps = [s.action(arm) for s in program.steps if isinstance(s.action(arm), Grasp)]
+        assert [g.object for g in grasps] == [obj], program.listing()
+        carries = [s.action(arm) for s in program.steps if isinstance(s.action(arm), Move | Follow)]
+        if reference is not None:
+            assert reference in {c.reference for c in carries}, program.listing()
+
+
+def test_pour_is_a_followed_tilt_relative_to_the_bowl() -> None:
+    from lfd_bench.learners.oip.program import object_in_reference
+
+    program = skill("oip/pour-cup-v1").program
+    assert sequence(program, "right") == ["grasp", "carry", "ungrasp"], program.listing()
+    grasp = program.steps[0].action("right")
+    tilts = [
+        np.degrees(np.arccos(object_in_reference(ee, grasp.ee_in_object).rotation[2, 2]))
+        for step in program.steps
+        if isinstance(step.action("right"), Follow) and step.action("right").reference == "bowl"
+        for ee in step.action("right").trajectory
+    ]
+    assert max(tilts) > 90.0  # the cup is tipped over the bowl, not just carried
+
+
+def test_stir_and_pour_follows_with_both_arms_at_once() -> None:
+    program = skill("oip/stir-and-pour-v1").program
+    both = [
+        s for s in program.steps
+        if isinstance(s.action("left"), Follow) and isinstance(s.action("right"), Follow)
+    ]  # fmt: skip
+    assert both, program.listing()
+    assert {both[0].action("left").reference, both[0].action("right").reference} == {"skillet"}
+
+
 def test_demonstration_is_filmed_and_perceived_not_copied() -> None:
     d = demo("oip/drop-ball-v1")
     assert 100 <= d.meta["frames"] <= 400  # the paper: 116-325 frames per demonstration

@@ -69,9 +69,11 @@ class OipSkill:
     ) -> Plan:
         if ctx.model is None or ctx.qpos is None:
             raise PlanningError("the oip skill plans on the scene model; none was given")
+        nested = {o.name: o.rests_in for o in ctx.task.rigid_objects if o.rests_in}
         transfer = Transfer(
-            ctx.model, ctx.qpos, get_robot(ctx.task.robot), estimates, ctx.table_z, rng, ctx.dt
-        )
+            ctx.model, ctx.qpos, get_robot(ctx.task.robot), estimates, ctx.table_z, rng, ctx.dt,
+            nested_in=nested,
+        )  # fmt: skip
         return transfer.plan(self.program)
 
     def to_dict(self) -> dict[str, Any]:

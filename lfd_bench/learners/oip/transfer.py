@@ -109,8 +109,11 @@ class Transfer:
         table_z: float,
         rng: np.random.Generator,
         dt: float,
+        nested_in: dict[str, str] | None = None,
     ) -> None:
         self.model, self.robot, self.rng, self.dt = model, robot, rng, dt
+        self.nested_in = dict(nested_in or {})
+        """Objects that start inside another (a cup in a cup): name -> container."""
         self.boxes: dict[str, ObjectBox] = boxes_of(model, list(estimates))
         self.table_z = table_z
         self.qpos = np.asarray(qpos, dtype=float).copy()
@@ -251,7 +254,14 @@ class Transfer:
                 continue
             pose = self.boxes[other].body_pose(box_pose)
             world = self._cloud(other).points @ pose.rotation.T + pose.pos
-            out.append((world - body.pos) @ body.rotation)
+            local = (world - body.pos) @ body.rotation
+            if self.nested_in.get(other) == obj:
+                # What sits inside the grasped object is walled off from the fingers: only its
+                # parts sticking out of the container's box are in the way.
+                box = self.boxes[obj]
+                inside = np.all(np.abs(local - box.centre) <= box.extent / 2, axis=1)
+                local = local[~inside]
+            out.append(local)
         return np.vstack(out)
 
     def _future_goals(self, program: Program, index: int, arm: str, grasp: Grasp) -> list[Pose]:
@@ -310,6 +320,8 @@ class Transfer:
             cloud, GripperGeometry(), obstacles, demo_wrist, reachable, self.rng,
             max_reachability_calls=12, max_wrist_distance=DEMO_WRIST_RADIUS_M,
         )  # fmt: skip
+        if score.obstacle_collisions:
+            raise PlanningError(f"no grasp of {obj} clear of the table and the other objects")
         if score.reachable_fraction < 1.0:
             raise PlanningError(
                 f"no reachable grasp of {obj} for the {arm} arm (best reaches "
