@@ -33,8 +33,6 @@ RENDER_CAMERA = "front"
 RENDER_SIZE = (640, 480)
 """Width and height of :meth:`LfdTaskEnv.render` frames."""
 
-MAX_OPENING_M = 0.085
-"""Pad gap of the fully open gripper (the observation's upper bound)."""
 
 POSITION_BOUND_M = 10.0
 """Bound on perceived object coordinates: far beyond any work cell, but finite, so that
@@ -58,13 +56,14 @@ class LfdTaskEnv(gymnasium.Env):
     control_dt:
         Seconds of physics each action is held for; a multiple of the physics timestep.
 
-    Action: ``Box(7)``, the six arm joint position targets (rad, within the servos' control
-    range) and a gripper command in [0, 1] (0 open, 1 closed). Position targets, not torques,
+    Action: ``Box(n + k)``, the robot's n arm joint position targets (rad, within the servos'
+    control range; both arms' for the PR2) and one command in [0, 1] per gripper (0 open,
+    1 closed). Position targets, not torques,
     because the benchmark's skills drive the same position servos, so both see the same
     dynamics.
 
-    Observation: ``Dict`` with ``qpos`` (6 arm joint angles), ``gripper`` (pad gap in m, shape
-    (1,)) and ``object/<name>`` for each rigid object: the perceived pose ``[x, y, z, qw, qx,
+    Observation: ``Dict`` with ``qpos`` (the arm joint angles), ``gripper`` (each pad gap in m,
+    shape (k,)) and ``object/<name>`` for each rigid object: the perceived pose ``[x, y, z, qw, qx,
     qy, qz]``. The perceived pose is measured once, at reset, and then held for the whole
     episode, as in the benchmark, where localisation runs once before the skill plans. An object
     the perception did not find reads as all zeros (a zero quaternion cannot be a pose), and
@@ -109,10 +108,14 @@ class LfdTaskEnv(gymnasium.Env):
         self.object_names = [o.name for o in self.task.rigid_objects]
 
         ctrl = m.actuator_ctrlrange[self.scene.arm_act]
+        self.n_joints = len(self.scene.arm_act)
+        self.n_grippers = len(self.scene.gripper_acts)
         self.action_space = spaces.Box(
-            low=np.append(ctrl[:, 0], 0.0), high=np.append(ctrl[:, 1], 1.0), dtype=np.float64
+            low=np.append(ctrl[:, 0], np.zeros(self.n_grippers)),
+            high=np.append(ctrl[:, 1], np.ones(self.n_grippers)),
+            dtype=np.float64,
         )
-        joints = [m.joint(f"arm/{j}").id for j in self.scene.robot.arm_joints]
+        joints = [m.joint(name).id for name in self.scene.robot.joint_names]
         limited = m.jnt_limited[joints].astype(bool)
         self._q_low = np.where(limited, m.jnt_range[joints, 0], -np.inf)
         self._q_high = np.where(limited, m.jnt_range[joints, 1], np.inf)
@@ -121,7 +124,9 @@ class LfdTaskEnv(gymnasium.Env):
         self.observation_space = spaces.Dict(
             {
                 "qpos": spaces.Box(self._q_low, self._q_high, dtype=np.float64),
-                "gripper": spaces.Box(0.0, MAX_OPENING_M, shape=(1,), dtype=np.float64),
+                "gripper": spaces.Box(
+                    0.0, self.scene.stroke, shape=(self.n_grippers,), dtype=np.float64
+                ),
                 **{
                     f"object/{name}": spaces.Box(pose_low, pose_high, dtype=np.float64)
                     for name in self.object_names
@@ -170,8 +175,8 @@ class LfdTaskEnv(gymnasium.Env):
             self.action_space.high,
         )
         robot = s.robot
-        s.data.ctrl[s.arm_act] = action[:6]
-        s.data.ctrl[s.gripper_act] = robot.gripper_open + action[6] * (
+        s.data.ctrl[s.arm_act] = action[: self.n_joints]
+        s.data.ctrl[s.gripper_acts] = robot.gripper_open + action[self.n_joints :] * (
             robot.gripper_closed - robot.gripper_open
         )
         mujoco.mj_step(s.model, s.data, nstep=self.n_substeps)
@@ -218,7 +223,7 @@ class LfdTaskEnv(gymnasium.Env):
     @property
     def home_action(self) -> np.ndarray:
         """The action that holds the robot at home with the gripper open."""
-        return np.append(self.scene.robot.home_array, 0.0)
+        return np.append(self.scene.robot.home_array, np.zeros(self.n_grippers))
 
     @staticmethod
     def _pose_vector(pose: Pose | None) -> np.ndarray:
@@ -232,8 +237,9 @@ class LfdTaskEnv(gymnasium.Env):
         # Joint limits and finger travel are soft constraints: clip the millimetre overshoots
         # so the observation always lies in its space.
         q = np.clip(np.nan_to_num(s.arm_q()), self._q_low, self._q_high)
-        opening = float(np.clip(np.nan_to_num(s.gripper_opening()), 0.0, MAX_OPENING_M))
-        obs = {"qpos": q, "gripper": np.array([opening])}
+        openings = [s.gripper_opening(i) for i in range(self.n_grippers)]
+        opening = np.clip(np.nan_to_num(np.array(openings)), 0.0, s.stroke)
+        obs = {"qpos": q, "gripper": opening}
         for name in self.object_names:
             obs[f"object/{name}"] = self._perceived[name].copy()
         return obs

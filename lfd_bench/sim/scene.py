@@ -139,9 +139,11 @@ class Scene:
         self.gripper_act = int(self.gripper_acts[0])
         self.tcp_site = int(self.tcp_sites[0])
         self.gripper_base = int(self.gripper_roots[0])
-        self.finger_qpos = np.array(
-            [m.jnt_qposadr[m.joint(f"{prefixes[0]}{s}_finger").id] for s in ("left", "right")]
-        )
+        self.finger_qpos_of = [
+            np.array([m.jnt_qposadr[m.joint(f"{p}{s}_finger").id] for s in ("left", "right")])
+            for p in prefixes
+        ]
+        self.finger_qpos = self.finger_qpos_of[0]
         # From the MJCF, so the numbers live in one place: the fingers' travel added up (85 mm
         # on the 2F-85) and the pinch point seen from the gripper base the person's hand holds.
         fingers = [m.joint(f"{prefixes[0]}{side}_finger").id for side in ("left", "right")]
@@ -301,9 +303,9 @@ class Scene:
         mat = self.data.site_xmat[site].reshape(3, 3)
         return Pose.from_matrix(mat, self.data.site_xpos[site])
 
-    def gripper_opening(self) -> float:
-        """Distance between the pad faces (m): the full stroke when open, 0 when closed."""
-        return float(self.stroke - self.data.qpos[self.finger_qpos].sum())
+    def gripper_opening(self, arm: int = 0) -> float:
+        """Distance between an arm's pad faces (m): the full stroke when open, 0 when closed."""
+        return float(self.stroke - self.data.qpos[self.finger_qpos_of[arm]].sum())
 
     def particle_names(self, obj: str) -> list[str]:
         return self.task.object(obj).instances

@@ -199,6 +199,22 @@ class Transfer:
         self.report.rrt_moves += 1
         return path
 
+    def _straight_in(self, arm: str, goal: Pose, obj: str) -> np.ndarray:
+        """The last stretch to a grasp: a straight line from the pre-grasp (as the authors'
+        planner does), free of everything but the object being grasped. No detour: a path
+        around would sweep the open fingers through the object."""
+        state = self.arms[arm]
+        planner = self._planner(arm)
+        checker = self._checker(arm, ignore=[obj])
+        path = planner.straight_line(planner.forward(state.q), goal, state.q)
+        blocked = [i for i, q in enumerate(path) if not checker.is_free(q)]
+        if blocked:
+            hits = checker.contacts(path[blocked[0]])
+            what = f"{hits[0][0]}–{hits[0][1]}" if hits else "a collision"
+            raise PlanningError(f"{arm} arm: straight approach to {obj} blocked ({what})")
+        self.report.straight_moves += 1
+        return path
+
     def _solve_free(
         self, arm: str, goal: Pose, q0: np.ndarray, checker: CollisionChecker, max_iters: int = 100
     ) -> np.ndarray:
@@ -332,7 +348,7 @@ class Transfer:
         state.pinch_in_object = box.in_body.inverse() @ pinch_in_body
         approach = self._move_to(arm, body @ to_pinch_site(pre_grasp(tool)), ignore=[])
         state.q = approach[-1]
-        inward = self._move_to(arm, body @ pinch_in_body, ignore=[obj])
+        inward = self._straight_in(arm, body @ pinch_in_body, obj)
         state.q = inward[-1]
         state.held, state.demo_grasp = obj, action
         return np.vstack([approach, inward[1:]])
