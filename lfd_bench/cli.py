@@ -13,10 +13,13 @@ from pathlib import Path
 from typing import Any
 
 from lfd_bench.exceptions import InvalidArgumentError, LfdBenchError
+from lfd_bench.tasks import PERCEPTION_MODES
 
 EPILOG = """examples:
   lfd-bench reproduce kinesthetic              the paper's table, frozen 'paper' split
   lfd-bench reproduce kinesthetic --split fresh --trials 30
+  lfd-bench reproduce oip                      the OIP paper's 8 tasks x 5 trials (~3 min)
+  lfd-bench run oip/pour-cup-v1 --learner oip --trials 10 --out runs/pour
   lfd-bench run kinesthetic/pick-place-block-v1 --learner dmp --trials 20 --out runs/pp
   lfd-bench demo kinesthetic/pour-water-v1 --seed 3 --out pour.npz
   lfd-bench fit pour.npz --learner dmp --out pour.dmp.json
@@ -101,7 +104,9 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--json", type=Path, help="also write the summary here")
     s.add_argument("--resume", action="store_true", help="continue a run in --out")
     s.add_argument(
-        "--perception", choices=("vision", "oracle"), help="default: the task's (vision)"
+        "--perception",
+        choices=PERCEPTION_MODES,
+        help="default: the task's (vision for kinesthetic, depth for oip)",
     )
     s.add_argument("--position-noise", type=_noise, default=0.0, help="oracle noise std (m)")
     s.add_argument("--video", type=Path, help="write an .mp4 of trial 0")
@@ -125,7 +130,7 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--out", type=Path, help="run directory (default runs/<suite>-<split>-<seed>)")
     s.add_argument("--json", type=Path, help="also write the summary here")
     s.add_argument("--resume", action="store_true", help="continue a run in --out")
-    s.add_argument("--perception", choices=("vision", "oracle"), help="override the tasks' default")
+    s.add_argument("--perception", choices=PERCEPTION_MODES, help="override the tasks' default")
 
     s = sub.add_parser("check", help="rerun the frozen paper split and compare with the baselines")
     s.add_argument("--baseline", type=Path, help="directory of <suite>.json baselines")

@@ -79,22 +79,34 @@ def test_reset_is_a_calm_start_state(task_id: str, seed: int) -> None:
     robot = scene.robot
 
     np.testing.assert_allclose(scene.arm_q(), robot.home_array, atol=HOME_JOINT_TOL)
-    home_tcp = arm_ik(robot.name).forward(robot.home_array).pos
-    np.testing.assert_allclose(scene.tcp_pose().pos, home_tcp, atol=HOME_TCP_TOL)
-    tcp_z = scene.tcp_pose().rotation[:, 2]
-    tilt = np.degrees(np.arccos(np.clip(-tcp_z[2], -1.0, 1.0)))
-    assert tilt < TCP_DOWN_TOL_DEG, f"TCP axis {tcp_z} is {tilt:.2f} deg off straight down"
-    assert scene.gripper_opening() == pytest.approx(0.085, abs=1e-3), "gripper should start open"
-    assert not d.eq_active[scene.hand_weld], "the demonstrator's hand weld is on outside a demo"
+    if len(robot.arms) == 1:
+        home_tcp = arm_ik(robot.name).forward(robot.home_array).pos
+        np.testing.assert_allclose(scene.tcp_pose().pos, home_tcp, atol=HOME_TCP_TOL)
+    for arm in range(len(robot.arms)):
+        tcp_z = scene.tcp_pose(arm).rotation[:, 2]
+        tilt = np.degrees(np.arccos(np.clip(-tcp_z[2], -1.0, 1.0)))
+        assert tilt < TCP_DOWN_TOL_DEG, f"TCP axis {tcp_z} is {tilt:.2f} deg off straight down"
+        opening = scene.gripper_opening(arm)
+        assert opening == pytest.approx(scene.stroke, abs=1e-3), "gripper should start open"
+    if scene.hands is None:
+        assert not d.eq_active[scene.hand_weld], "the teacher's hand weld is on outside a demo"
+    else:
+        grips = list(scene.hands.grips.values())
+        assert not d.eq_active[grips].any(), "an observed hand's grip weld is on outside a demo"
 
     mujoco.mj_step(m, d, nstep=int(round(REST_S / m.opt.timestep)))
     assert warnings_raised(d) == {}
     for obj in scene.task.rigid_objects:
         pose = scene.object_pose(obj.name)
         h = scene.objects[obj.name]
-        assert pose.pos[2] == pytest.approx(obj.pos[2], abs=REST_HEIGHT_TOL), obj.name
+        expected = (
+            placement[obj.name]
+            if obj.rests_in is None
+            else scene.nest_pose(scene.object_pose(obj.rests_in), obj.name)
+        )
+        assert pose.pos[2] == pytest.approx(expected.pos[2], abs=REST_HEIGHT_TOL), obj.name
         np.testing.assert_allclose(
-            pose.pos[:2], placement[obj.name].pos[:2], atol=REST_XY_TOL, err_msg=obj.name
+            pose.pos[:2], expected.pos[:2], atol=REST_XY_TOL, err_msg=obj.name
         )
         up = pose.rotation[:, 2]
         assert up[2] > np.cos(np.radians(1.0)), f"{obj.name} is tilted: z axis {up}"

@@ -191,3 +191,40 @@ def test_program_round_trips_through_json() -> None:
     program = skill("oip/stack-bowl-v1").program
     again = Program.from_dict(json.loads(json.dumps(program.to_dict())))
     assert again == program
+
+
+def test_depth_localisation_finds_a_nested_cup_and_round_objects_have_no_heading() -> None:
+    from lfd_bench.geometry import quat_yaw
+    from lfd_bench.harness.trial import prepare
+    from lfd_bench.perception.localize import get_perception
+
+    scene = scene_for("oip/unstack-cups-v1")
+    prepare(scene, trial_seed(SEED, 3))
+    found = get_perception("depth").localize(scene, np.random.default_rng(0))
+    for name in ("cup_bottom", "cup_top"):  # the stack is one shape; the top cup is inferred
+        assert np.linalg.norm(found[name].pos - scene.object_pose(name).pos) < 0.005, name
+        assert abs(quat_yaw(found[name].quat)) < 1e-9  # round: the world's heading
+
+
+@pytest.mark.parametrize(
+    ("edit", "message"),
+    [
+        (('kind = "grip", object = "ball"', 'kind = "squeeze", object = "ball"'), "unknown hand"),
+        (('kind = "grip", object = "ball"', 'kind = "grip", object = "bal"'), "object"),
+        (('frame = "bowl"', 'frame = "bowel"'), "frame"),
+    ],
+)
+def test_bad_observed_script_is_a_clear_error(tmp_path, monkeypatch, edit, message) -> None:
+    import shutil
+
+    from lfd_bench._resources import data_dir
+    from lfd_bench.demo import observed_script
+    from lfd_bench.exceptions import LfdBenchError
+
+    root = tmp_path / "scripted_demos"
+    shutil.copytree(data_dir("scripted_demos"), root)
+    path = root / "oip" / "drop-ball-v1.toml"
+    path.write_text(path.read_text().replace(*edit, 1))
+    monkeypatch.setattr(observed_script, "data_dir", lambda kind: root)
+    with pytest.raises(LfdBenchError, match=message):
+        observed_script.observed_script_for("oip/drop-ball-v1")

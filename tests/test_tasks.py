@@ -9,6 +9,7 @@ import pytest
 import lfd_bench.tasks as tasks_module
 from lfd_bench._resources import data_dir
 from lfd_bench.cli import main
+from lfd_bench.demo.observed_script import observed_script_for
 from lfd_bench.demo.script import load_script, script_for
 from lfd_bench.exceptions import InvalidTaskFileError, UnknownNameError
 from lfd_bench.tasks import TaskRegistry, get_task, load_task_file
@@ -32,7 +33,9 @@ def test_unknown_task_lists_the_valid_ones():
 
 def test_every_task_has_a_demonstrator_script():
     for task_id in tasks_module.registry().ids():
-        assert script_for(task_id).task == task_id
+        task = get_task(task_id)
+        load = script_for if task.demonstration == "kinesthetic" else observed_script_for
+        assert load(task_id).task == task_id
 
 
 @pytest.mark.parametrize(

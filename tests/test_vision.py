@@ -24,7 +24,7 @@ from lfd_bench.perception.localize import IMAGE_SIZE, VisionPerception  # noqa: 
 from lfd_bench.sim.scene import Scene, scene_for  # noqa: E402
 from lfd_bench.tasks import registry  # noqa: E402
 
-TASK_IDS = registry().ids()
+TASK_IDS = [t for t in registry().ids() if registry().get(t).perception == "vision"]
 MASTER_SEED = 11
 TRIALS = (0, 1, 2)
 POSITION_TOL_M = 0.003
