@@ -198,6 +198,9 @@ def _cmd_fit(args: argparse.Namespace) -> int:
     skill = learner.fit(demos, task)
     save_skill(skill, args.learner, task, args.out)
     print(f"{args.out}: {args.learner} skill for {task.id} from {len(demos)} demonstration(s)")
+    describe = getattr(skill, "describe", None)
+    if callable(describe):
+        print(describe())
     return 0
 
 

@@ -218,13 +218,13 @@ def test_bad_observed_script_is_a_clear_error(tmp_path, monkeypatch, edit, messa
     import shutil
 
     from lfd_bench._resources import data_dir
-    from lfd_bench.demo import observed_script
+    from lfd_bench.demo import observed_script, script
     from lfd_bench.exceptions import LfdBenchError
 
     root = tmp_path / "scripted_demos"
     shutil.copytree(data_dir("scripted_demos"), root)
     path = root / "oip" / "drop-ball-v1.toml"
     path.write_text(path.read_text().replace(*edit, 1))
-    monkeypatch.setattr(observed_script, "data_dir", lambda kind: root)
+    monkeypatch.setattr(script, "data_dir", lambda kind: root)
     with pytest.raises(LfdBenchError, match=message):
         observed_script.observed_script_for("oip/drop-ball-v1")

@@ -1,8 +1,8 @@
 """The committed success tables still hold: ``lfd-bench check`` on the frozen paper split.
 
-This is the CI regression gate the issue asks for: it reruns every suite's paper split (40
-kinesthetic trials, under a minute on two cores) and fails when a success rate is significantly
-below its baseline in ``benchmarks/baselines/``.
+This is the CI regression gate: it reruns every suite's paper split (40 kinesthetic trials,
+under a minute on two cores; 8 filmed demonstrations and 40 oip trials, about 3 minutes) and
+fails when a success rate is significantly below its baseline in ``benchmarks/baselines/``.
 """
 
 from __future__ import annotations

@@ -21,11 +21,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from lfd_bench._resources import data_dir
-from lfd_bench.demo.script import ViaPoint, _via
+from lfd_bench.demo.script import ViaPoint, _via, shipped_script
 from lfd_bench.exceptions import InvalidTaskFileError, UnknownNameError
 from lfd_bench.sim.human import SIDES
-from lfd_bench.tasks import TaskSpec, get_task
+from lfd_bench.tasks import TaskSpec
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -131,16 +130,7 @@ def load_observed_script(path: Path) -> ObservedScript:
 
 def observed_script_for(task_id: str) -> ObservedScript:
     """The shipped observed-demonstrator script of a task, names checked against the task."""
-    suite, name = task_id.split("/", 1)
-    path = data_dir("scripted_demos") / suite / f"{name}.toml"
-    if not path.is_file():
-        shipped = sorted(p.stem for p in (data_dir("scripted_demos") / suite).glob("*.toml"))
-        raise UnknownNameError("demonstrator script", task_id, [f"{suite}/{s}" for s in shipped])
-    script = load_observed_script(path)
-    if script.task != task_id:
-        raise InvalidTaskFileError(f"{path}: script is for {script.task!r}, not {task_id!r}")
-    _check_names(script, get_task(task_id))
-    return script
+    return shipped_script(task_id, load_observed_script, _check_names)
 
 
 def _check_names(script: ObservedScript, task: TaskSpec) -> None:

@@ -8,9 +8,10 @@ via-point placement, tremor, pauses). It holds no code.
 from __future__ import annotations
 
 import sys
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 from lfd_bench._resources import data_dir
 from lfd_bench.exceptions import InvalidTaskFileError, UnknownNameError
@@ -145,18 +146,31 @@ def load_script(path: Path) -> DemoScript:
         ) from None
 
 
-def script_for(task_id: str) -> DemoScript:
-    """The shipped demonstrator script of a task."""
+S = TypeVar("S")
+
+
+def shipped_script(
+    task_id: str, load: Callable[[Path], S], check: Callable[[S, TaskSpec], None]
+) -> S:
+    """A task's shipped script (``scripted_demos/<suite>/<task>.toml``), parsed by ``load`` and
+    checked against the task by ``check``; one mechanism for every demonstrator's scripts."""
     suite, name = task_id.split("/", 1)
     path = data_dir("scripted_demos") / suite / f"{name}.toml"
     if not path.is_file():
         shipped = sorted(p.stem for p in (data_dir("scripted_demos") / suite).glob("*.toml"))
         raise UnknownNameError("demonstrator script", task_id, [f"{suite}/{s}" for s in shipped])
-    script = load_script(path)
-    if script.task != task_id:
-        raise InvalidTaskFileError(f"{path}: script is for {script.task!r}, not {task_id!r}")
-    _check_names(script, get_task(task_id))
+    script = load(path)
+    if script.task != task_id:  # type: ignore[attr-defined]
+        raise InvalidTaskFileError(
+            f"{path}: script is for {script.task!r}, not {task_id!r}"  # type: ignore[attr-defined]
+        )
+    check(script, get_task(task_id))
     return script
+
+
+def script_for(task_id: str) -> DemoScript:
+    """The shipped kinesthetic demonstrator script of a task."""
+    return shipped_script(task_id, load_script, _check_names)
 
 
 def _check_names(script: DemoScript, task: TaskSpec) -> None:

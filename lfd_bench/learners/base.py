@@ -120,6 +120,9 @@ def save_skill(skill: Skill, learner: str, task: TaskSpec, path: str | Path) -> 
     tmp = path.with_name(path.name + ".tmp")
     tmp.write_text(json.dumps(doc, indent=1))
     tmp.replace(path)
+    describe = getattr(skill, "describe", None)
+    if callable(describe):  # a readable form for people (an OIP's listing), never read back
+        path.with_suffix(".txt").write_text(describe() + "\n")
     return path
 
 

@@ -76,6 +76,10 @@ class OipSkill:
         )  # fmt: skip
         return transfer.plan(self.program)
 
+    def describe(self) -> str:
+        """The program as a person reads it (written beside the skill file)."""
+        return self.program.listing(times=True)
+
     def to_dict(self) -> dict[str, Any]:
         return {
             "program": self.program.to_dict(),
