@@ -293,8 +293,10 @@ def perceive(
             nested[obj.name] = close
             nested[obj.rests_in] = close
     round_objects = [o.name for o in task.rigid_objects if o.yaw_symmetry == 0]
+    spheres = [n for n in round_objects if np.ptp(extents[n]) < 1e-6]  # no orientation at all
+    axial = [n for n in round_objects if n not in spheres]  # only the turn about the axis
     tracked = track_objects(
-        truth, extents, occlusion, nested, cfg, rng, t=t, free_rotation=round_objects
+        truth, extents, occlusion, nested, cfg, rng, t=t, free_rotation=spheres, axial=axial
     )
     seen_wrists, wrist_fixed = track_wrists(wrists, cfg, rng)
     streams: dict[str, Stream] = {}

@@ -456,13 +456,18 @@ def _track_one(
     extent: np.ndarray,
     occlusion: np.ndarray,
     nested: np.ndarray,
-    check_rotation: bool,
+    check_rotation: bool | str,
     dts: np.ndarray,
     cfg: TrackerConfig,
     rng: np.random.Generator,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Raw and perceived (T, 7) streams and the corrected mask of one object."""
+    """Raw and perceived (T, 7) streams and the corrected mask of one object.
+
+    ``check_rotation`` is True (the person checks the whole orientation), False (not at all:
+    a ball), or ``"tilt"`` (only the tilt of the object's axis: a cup turned about its own axis
+    looks the same, a tipped cup does not)."""
     n = truth.shape[0]
+    axes = _rotations(truth[:, 3:])[:, :, 2] if check_rotation == "tilt" else None
     occ = np.where(nested, np.maximum(occlusion, cfg.nested_occlusion), occlusion)
     exposure = occ * object_size_factor(extent, cfg) * np.where(nested, cfg.nested_factor, 1.0)
     drive = np.maximum(exposure - cfg.occlusion_onset, 0.0)
@@ -508,7 +513,10 @@ def _track_one(
         rep_r = drift_r + rot_noise[k]
         raw_pos[k], raw_rot[k] = rep_p, rep_r
         tol_k = cfg.nested_position_tolerance if nested[k] else tol_p
-        off = math.hypot(*rep_p) > tol_k or (check_rotation and math.hypot(*rep_r) > tol_r)
+        rot_err = rep_r
+        if axes is not None:  # the turn about the object's own axis is invisible: ignore it
+            rot_err = rep_r - np.dot(rep_r, axes[k]) * axes[k]
+        off = math.hypot(*rep_p) > tol_k or (bool(check_rotation) and math.hypot(*rot_err) > tol_r)
         if off:
             corrected[k] = True
             drift_p, drift_r = fix_pos[k].copy(), fix_rot[k].copy()
@@ -533,6 +541,7 @@ def track_objects(
     *,
     t: np.ndarray | None = None,
     free_rotation: Collection[str] = (),
+    axial: Collection[str] = (),
 ) -> TrackingResult:
     """Perceived object streams: the drifting tracker, supervised and corrected by a person.
 
@@ -542,7 +551,8 @@ def track_objects(
     under another, for the whole demo (bool) or per frame ((T,) bool); missing = not nested.
     ``t`` are the frame timestamps (default: ``cfg.frame_rate``). Objects in ``free_rotation``
     have no observable orientation (a ball): the person judges their position only, as the
-    paper's tracker "cannot correctly determine its orientation".
+    paper's tracker "cannot correctly determine its orientation". Objects in ``axial`` are
+    round about their own axis (a cup): the person checks the axis' tilt, not the turn about it.
 
     Each object draws from its own child of ``rng`` (children in sorted name order), so the same
     seed gives the same result bit for bit. ``rng`` is required: there is no hidden seed.
@@ -553,7 +563,7 @@ def track_objects(
     occlusion = occlusion or {}
     nested = nested or {}
     names = sorted(true_poses)
-    unknown = (set(occlusion) | set(nested) | set(free_rotation)) - set(names)
+    unknown = (set(occlusion) | set(nested) | set(free_rotation) | set(axial)) - set(names)
     if unknown:
         raise ValueError(f"unknown objects {sorted(unknown)}; tracked: {', '.join(names)}")
     if set(extents) < set(names):
@@ -577,7 +587,7 @@ def track_objects(
             np.asarray(extents[name], dtype=float),
             occ,
             nest,
-            name not in free_rotation,
+            False if name in free_rotation else ("tilt" if name in axial else True),
             dts,
             cfg,
             child,
