@@ -173,19 +173,27 @@ class Transfer:
 
     # -- motions ----------------------------------------------------------------------------
 
-    def _move_to(self, arm: str, goal: Pose, ignore: list[str]) -> np.ndarray:
-        """Joint path to a pinch pose: straight line first, RRT-Connect if that fails."""
+    def _move_to(
+        self, arm: str, goal: Pose, ignore: list[str], q_goal: np.ndarray | None = None
+    ) -> np.ndarray:
+        """Joint path to a pinch pose: straight line first, RRT-Connect if that fails. With
+        ``q_goal`` (joints already found for that pose) the path must end there: a straight
+        joint-space segment if it is free, else RRT-Connect."""
         state = self.arms[arm]
         planner = self._planner(arm)
         checker = self._checker(arm, ignore)
-        try:
-            path = planner.straight_line(planner.forward(state.q), goal, state.q)
-            if all(checker.is_free(q) for q in path[1:]):
-                self.report.straight_moves += 1
-                return path
-        except PlanningError:
-            pass
-        q_goal = self._solve_free(arm, goal, state.q, checker)
+        if q_goal is None:
+            try:
+                path = planner.straight_line(planner.forward(state.q), goal, state.q)
+                if all(checker.is_free(q) for q in path[1:]):
+                    self.report.straight_moves += 1
+                    return path
+            except PlanningError:
+                pass
+            q_goal = self._solve_free(arm, goal, state.q, checker)
+        elif checker.segment_free(state.q, q_goal):
+            self.report.straight_moves += 1
+            return np.vstack([state.q, q_goal])
         low, high = checker.joint_limits()
         # Continuous joints (forearm and wrist roll) have no limits: sample within a turn of
         # both ends.
@@ -197,22 +205,6 @@ class Transfer:
             where = np.round(goal.pos, 3).tolist()
             raise PlanningError(f"{arm} arm: no path to {where} ({exc})") from None
         self.report.rrt_moves += 1
-        return path
-
-    def _straight_in(self, arm: str, goal: Pose, obj: str) -> np.ndarray:
-        """The last stretch to a grasp: a straight line from the pre-grasp (as the authors'
-        planner does), free of everything but the object being grasped. No detour: a path
-        around would sweep the open fingers through the object."""
-        state = self.arms[arm]
-        planner = self._planner(arm)
-        checker = self._checker(arm, ignore=[obj])
-        path = planner.straight_line(planner.forward(state.q), goal, state.q)
-        blocked = [i for i, q in enumerate(path) if not checker.is_free(q)]
-        if blocked:
-            hits = checker.contacts(path[blocked[0]])
-            what = f"{hits[0][0]}–{hits[0][1]}" if hits else "a collision"
-            raise PlanningError(f"{arm} arm: straight approach to {obj} blocked ({what})")
-        self.report.straight_moves += 1
         return path
 
     def _solve_free(
@@ -307,21 +299,33 @@ class Transfer:
         futures = self._future_goals(program, index, arm, action)
         planner = self._planner(arm)
         checker = self._checker(arm, ignore=[obj])
+        clear = self._checker(arm, ignore=[])
+        found: dict[bytes, tuple[np.ndarray, np.ndarray]] = {}
+        """Per candidate: the pre-grasp joints and the straight way in that reachability found,
+        so the plan takes exactly those (another IK branch could hit the table)."""
 
         def reachable(tool_in_body: Pose) -> float:
-            """Prefix of the grasp's poses the arm reaches: pre-grasp and grasp without
-            collision, then each later pose of the held object (relaxed for round ones)."""
+            """Prefix of the grasp's poses the arm reaches: the pre-grasp without collision and
+            the straight line in to the grasp without collision, then each later pose of the
+            held object (relaxed for round ones)."""
             pinch_in_body = to_pinch_site(tool_in_body)
             pinch_in_box = box.in_body.inverse() @ pinch_in_body
             poses = [body @ to_pinch_site(pre_grasp(tool_in_body)), body @ pinch_in_body]
             poses += [goal @ pinch_in_box for goal in futures]
             q = state.q
+            key = tool_in_body.to_array().tobytes()
             for k, pose in enumerate(poses):
                 options = relaxed_yaw_options(pose, round_obj) if k >= 2 else [pose]
                 for option in options:
                     try:
-                        if k < 2:  # the approach must be free; later poses only reachable
-                            q = self._solve_free(arm, option, q, checker, max_iters=60)
+                        if k == 0:  # the approach must be free; later poses only reachable
+                            q = self._solve_free(arm, option, q, clear, max_iters=60)
+                        elif k == 1:  # ... and so must the straight way in
+                            line = planner.straight_line(poses[0], option, q)
+                            if not all(checker.is_free(c) for c in line[1:]):
+                                continue
+                            found[key] = (q.copy(), line)
+                            q = line[-1]
                         else:
                             q = planner.solve(option, q, max_iters=60)
                         break
@@ -346,10 +350,12 @@ class Transfer:
         self.report.grasps[obj] = float(score.total)
         pinch_in_body = to_pinch_site(tool)
         state.pinch_in_object = box.in_body.inverse() @ pinch_in_body
-        approach = self._move_to(arm, body @ to_pinch_site(pre_grasp(tool)), ignore=[])
-        state.q = approach[-1]
-        inward = self._straight_in(arm, body @ pinch_in_body, obj)
+        q_pre, inward = found[tool.to_array().tobytes()]
+        approach = self._move_to(
+            arm, body @ to_pinch_site(pre_grasp(tool)), ignore=[], q_goal=q_pre
+        )
         state.q = inward[-1]
+        self.report.straight_moves += 1
         state.held, state.demo_grasp = obj, action
         return np.vstack([approach, inward[1:]])
 
