@@ -215,8 +215,9 @@ class Transfer:
         on the table). Raises :class:`PlanningError` when none is free."""
         planner = self._planner(arm)
         low, high = checker.joint_limits()
-        low = np.where(np.isfinite(low), low, q0 - np.pi)
-        high = np.where(np.isfinite(high), high, q0 + np.pi)
+        endless = ~np.isfinite(low)
+        low = np.where(endless, q0 - np.pi, low)
+        high = np.where(endless, q0 + np.pi, high)
         seeds = [q0] + [self.rng.uniform(low, high) for _ in range(IK_RESTARTS)]
         reached = False
         for seed in seeds:
@@ -224,6 +225,9 @@ class Transfer:
                 q = planner.solve(goal, seed, max_iters=max_iters)
             except PlanningError:
                 continue
+            # A continuous joint (forearm, wrist roll) is taken the short way round, within
+            # the servos' +-1 turn.
+            q = np.where(endless, q0 + (q - q0 + np.pi) % (2 * np.pi) - np.pi, q)
             reached = True
             if checker.is_free(q):
                 return q
