@@ -21,15 +21,21 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from lfd_bench.demo.script import ViaPoint, _via, shipped_script
+from lfd_bench.demo.script import (
+    ViaPoint,
+    _via,
+    read_script_toml,
+    script_fields,
+    shipped_script,
+)
 from lfd_bench.exceptions import InvalidTaskFileError, UnknownNameError
 from lfd_bench.sim.human import SIDES
 from lfd_bench.tasks import TaskSpec
 
 if sys.version_info >= (3, 11):
-    import tomllib
+    pass
 else:  # pragma: no cover
-    import tomli as tomllib
+    pass
 
 ACTION_KINDS = ("move", "grip", "release", "hold")
 
@@ -100,13 +106,8 @@ def _step(raw: dict[str, Any], where: str) -> ObservedStep:
 
 def load_observed_script(path: Path) -> ObservedScript:
     where = str(path)
-    try:
-        raw = tomllib.loads(Path(path).read_text(encoding="utf-8"))
-    except OSError as exc:
-        raise InvalidTaskFileError(f"{where}: cannot read demonstrator script ({exc})") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise InvalidTaskFileError(f"{where}: malformed TOML ({exc})") from None
-    try:
+    raw = read_script_toml(path)
+    with script_fields(where):
         var = raw.get("variability", {})
         return ObservedScript(
             task=str(raw["task"]),
@@ -120,12 +121,6 @@ def load_observed_script(path: Path) -> ObservedScript:
             steps=tuple(_step(s, f"{where} step {i}") for i, s in enumerate(raw["steps"])),
             source=Path(path),
         )
-    except KeyError as exc:
-        raise InvalidTaskFileError(f"{where}: missing required field {exc}") from None
-    except (TypeError, ValueError, AttributeError) as exc:
-        raise InvalidTaskFileError(
-            f"{where}: malformed field ({type(exc).__name__}: {exc})"
-        ) from None
 
 
 def observed_script_for(task_id: str) -> ObservedScript:

@@ -8,7 +8,8 @@ via-point placement, tremor, pauses). It holds no code.
 from __future__ import annotations
 
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, TypeVar
@@ -116,15 +117,33 @@ def _step(raw: dict[str, Any], where: str) -> ScriptStep:
     return ScriptStep(str(raw["subskill"]), kind, raw.get("target"), via)
 
 
+def read_script_toml(path: Path) -> dict[str, Any]:
+    """A script file's TOML, or a one-line :class:`InvalidTaskFileError` naming the file."""
+    try:
+        return tomllib.loads(Path(path).read_text(encoding="utf-8"))
+    except OSError as exc:
+        raise InvalidTaskFileError(f"{path}: cannot read demonstrator script ({exc})") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise InvalidTaskFileError(f"{path}: malformed TOML ({exc})") from None
+
+
+@contextmanager
+def script_fields(where: str) -> Iterator[None]:
+    """Turn a missing or wrongly typed field met while building a script into one line."""
+    try:
+        yield
+    except KeyError as exc:
+        raise InvalidTaskFileError(f"{where}: missing required field {exc}") from None
+    except (TypeError, ValueError, AttributeError) as exc:
+        raise InvalidTaskFileError(
+            f"{where}: malformed field ({type(exc).__name__}: {exc})"
+        ) from None
+
+
 def load_script(path: Path) -> DemoScript:
     where = str(path)
-    try:
-        raw = tomllib.loads(Path(path).read_text(encoding="utf-8"))
-    except OSError as exc:
-        raise InvalidTaskFileError(f"{where}: cannot read demonstrator script ({exc})") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise InvalidTaskFileError(f"{where}: malformed TOML ({exc})") from None
-    try:
+    raw = read_script_toml(path)
+    with script_fields(where):
         var = raw.get("variability", {})
         variability = Variability(
             **{k: tuple(v) if isinstance(v, list) else v for k, v in var.items()}
@@ -138,12 +157,6 @@ def load_script(path: Path) -> DemoScript:
             steps=tuple(_step(s, f"{where} step {i}") for i, s in enumerate(raw["steps"])),
             source=Path(path),
         )
-    except KeyError as exc:
-        raise InvalidTaskFileError(f"{where}: missing required field {exc}") from None
-    except (TypeError, ValueError, AttributeError) as exc:
-        raise InvalidTaskFileError(
-            f"{where}: malformed field ({type(exc).__name__}: {exc})"
-        ) from None
 
 
 S = TypeVar("S")
