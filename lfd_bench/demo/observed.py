@@ -231,7 +231,6 @@ class ObservedHuman:
                 self._begin(side, step.hands.get(side), rec)
             tracks = {side: self._track(side, step.hands.get(side)) for side in SIDES}
             duration = max(tr.end for tr in tracks.values())
-            t0 = float(d.time)
             for k in range(int(np.ceil(duration / dt)) + 1):
                 tau = k * dt
                 for side in SIDES:
@@ -241,7 +240,6 @@ class ObservedHuman:
                     self._frame(rec)
                     next_frame += frame_dt
                 mujoco.mj_step(m, d)
-            del t0
             for side in SIDES:
                 self._finish(side, step.hands.get(side), rec)
         return rec
