@@ -191,11 +191,8 @@ def stacked_on(
     metrics = {"stack_offset_m": offset, "tilt_deg": _tilt_deg(scene, top)}
     if offset > max_offset or a.pos[2] < b.pos[2] + 0.002:
         return False, f"{top} not on {base}", metrics
-    if metrics["tilt_deg"] > max_tilt_deg:
-        return False, f"{top} tipped over", metrics
-    if gripper_clearance(scene, top) < clearance:
-        return False, f"{top} not released", metrics
-    return True, None, metrics
+    why = _placed(scene, top, max_tilt_deg, clearance)
+    return why is None, why, metrics
 
 
 @predicate

@@ -75,7 +75,6 @@ class ObservedHands:
             s: int(model.body_mocapid[model.body(f"{hand_body(s)}_fingers").id]) for s in SIDES
         }
         self.grips = {(s, o): model.equality(_grip_name(s, o)).id for s in SIDES for o in objects}
-        self.objects = list(objects)
         self.geoms = np.array(
             [model.geom(f"{hand_body(s)}_{p}").id for s in SIDES for p in ("palm", "fingers")]
         )

@@ -9,7 +9,7 @@ demonstrations is a mocap body welded to the gripper; the weld is inactive outsi
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cache
+from functools import cache, cached_property
 
 import mujoco
 import numpy as np
@@ -262,7 +262,7 @@ class Scene:
                 Pose(container_pose.transform_point(point), np.array([1.0, 0, 0, 0])),
             )
 
-    @property
+    @cached_property
     def table_z(self) -> float:
         """Height of the table top: the highest face of the ``table`` body's geoms."""
         m = self.model

@@ -24,7 +24,8 @@ failure raises :class:`~lfd_bench.exceptions.PlanningError` with the reason.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
+from functools import cache
 
 import mujoco
 import numpy as np
@@ -78,6 +79,16 @@ TABLE_CLEARANCE_M = 0.01
 """The table obstacle is raised by this much: fingers must stay clear of the top, not graze it."""
 
 
+@cache
+def _collision_checker(
+    model: mujoco.MjModel, qadr: tuple[int, ...], ignore: tuple[str, ...]
+) -> CollisionChecker:
+    """One checker per model, arm and ignored objects, for the whole process: building one
+    copies the model, which every move of every trial would otherwise do again. Callers set the
+    reference configuration before each use."""
+    return CollisionChecker(model, qadr, ignore_bodies=[f"{n}/body" for n in ignore])
+
+
 @dataclass
 class _ArmState:
     q: np.ndarray
@@ -93,8 +104,6 @@ class TransferReport:
 
     straight_moves: int = 0
     rrt_moves: int = 0
-    grasps: dict[str, float] = field(default_factory=dict)
-    """Per grasped object: the score of the grasp chosen."""
 
 
 class Transfer:
@@ -161,12 +170,9 @@ class Transfer:
         return planner
 
     def _checker(self, arm: str, ignore: list[str]) -> CollisionChecker:
-        return CollisionChecker(
-            self.model,
-            self.qadr[arm],
-            ignore_bodies=[f"{n}/body" for n in ignore],
-            reference_qpos=self._world_qpos(),
-        )
+        checker = _collision_checker(self.model, tuple(self.qadr[arm]), tuple(sorted(ignore)))
+        checker.set_reference(self._world_qpos())
+        return checker
 
     def _pinch(self, arm: str) -> Pose:
         return self._planner(arm).forward(self.arms[arm].q)
@@ -351,7 +357,6 @@ class Transfer:
                 f"no reachable grasp of {obj} for the {arm} arm (best reaches "
                 f"{score.reachable_fraction:.0%} of its {len(futures) + 2} poses)"
             )
-        self.report.grasps[obj] = float(score.total)
         pinch_in_body = to_pinch_site(tool)
         state.pinch_in_object = box.in_body.inverse() @ pinch_in_body
         q_pre, inward = found[tool.to_array().tobytes()]
