@@ -44,6 +44,20 @@ def test_executor_refuses_an_unknown_segment_type():
         Executor(scene).run(Plan((Wave("wave"),)))
 
 
+def test_executor_refuses_a_plan_beyond_a_servo_range_before_anything_moves():
+    """MuJoCo would clamp the set-point and the arm would stop short of the plan unnoticed."""
+    scene = scene_for(PICK)
+    q0, t0 = scene.arm_q(), scene.data.time
+    high = scene.model.actuator_ctrlrange[scene.arm_act[2], 1]
+    far = q0.copy()
+    far[2] = high + 0.1
+    plan = Plan((HandSegment("close", "closed", 0.5),
+                 ArmSegment("reach", np.array([0.0, 1.0]), np.vstack([q0, far]))))  # fmt: skip
+    with pytest.raises(InvalidPlanError, match=r"'reach' takes .*elbow.* outside its servo range"):
+        Executor(scene).run(plan)
+    assert scene.data.time == t0  # not even the hand segment before it ran
+
+
 def test_hand_segment_commands_a_named_posture():
     scene = scene_for(PICK)
     scene.reset({"block": Pose(np.array([0.5, 0.1, 0.02]), np.array([1.0, 0, 0, 0]))},

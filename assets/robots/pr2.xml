@@ -64,18 +64,21 @@
         <joint damping="1" armature="0.013"/>
         <position kp="700" kv="27" forcerange="-30 30"/>
       </default>
-      <!-- Forearm and wrist roll are continuous joints: the servo range is +-1 turn. -->
+      <!-- Forearm and wrist roll are continuous joints on the PR2. Here they stop at +-2 turns,
+           and their servos' range is the same, so the planner (which keeps inside joint ranges)
+           never plans a set-point the servo would clamp: a pour that rolls the wrist past one
+           turn from zero is planned and followed. -->
       <default class="forearm_roll">
-        <joint damping="0.1" armature="0.08"/>
-        <position kp="300" kv="10" forcerange="-30 30" inheritrange="0" ctrlrange="-6.2832 6.2832"/>
+        <joint damping="0.1" armature="0.08" range="-12.5664 12.5664"/>
+        <position kp="300" kv="10" forcerange="-30 30"/>
       </default>
       <default class="wrist_flex">
         <joint damping="0.1" armature="0.036"/>
         <position kp="300" kv="8" forcerange="-10 10"/>
       </default>
       <default class="wrist_roll">
-        <joint damping="0.1" armature="0.036"/>
-        <position kp="300" kv="7" forcerange="-10 10" inheritrange="0" ctrlrange="-6.2832 6.2832"/>
+        <joint damping="0.1" armature="0.036" range="-12.5664 12.5664"/>
+        <position kp="300" kv="7" forcerange="-10 10"/>
       </default>
       <default class="visual">
         <geom contype="0" conaffinity="0" group="2" mass="0" rgba="0.82 0.82 0.84 1"/>

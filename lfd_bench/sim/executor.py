@@ -3,7 +3,10 @@
 Arm segments are streamed to the position servos at the physics rate with velocity feed-forward,
 as industrial servo drives do: the servos are PD loops (force = kp (ctrl - q) - kv qd), so the
 set-point is shifted by (kv / kp) qd_desired and the loop tracks the desired velocity instead of
-lagging by kv/kp seconds' worth of motion. Hand segments set the hand's posture and hold the arm.
+lagging by kv/kp seconds' worth of motion. A robot whose joint controllers are PID (its
+``servo_integral``) gets the integral term too, updated at every physics step
+(:class:`~lfd_bench.sim.servo.IntegralAction`). Hand segments set the hand's posture and hold
+the arm.
 Guarded segments stream like arm segments but end early when their force condition holds; the arm
 then holds where it stopped, and the next joint segment is shifted to start there (the shift fading
 out over that segment), so the plan does not jump back to where the guarded move was headed.
@@ -28,6 +31,7 @@ import numpy as np
 from lfd_bench.exceptions import InvalidPlanError, PhysicsUnstableError
 from lfd_bench.planning.plan import ArmSegment, GuardedSegment, HandSegment, Plan, Segment
 from lfd_bench.sim.scene import Scene
+from lfd_bench.sim.servo import IntegralAction
 
 TRACE_HZ = 25.0
 SETTLE_S = 1.0
@@ -71,9 +75,31 @@ class Executor:
         """Called at every trace sample (25 Hz): video recording hooks in here."""
         self.dt = scene.model.opt.timestep
         self._trace_every = max(1, int(round(1.0 / (TRACE_HZ * self.dt))))
+        self._integral: IntegralAction | None = scene.integral_action()
 
-    def _setpoints(self, segment: ArmSegment | GuardedSegment, n: int) -> np.ndarray:
-        """Servo set-points for each physics step of a segment, velocity feed-forward included."""
+    def _check_range(self, segment: ArmSegment | GuardedSegment) -> None:
+        """Refuse a segment whose joints leave a servo's range: MuJoCo would clamp the
+        set-point and the arm would stop short without a word (a pour that rolled the wrist past
+        the servo's range was once "executed" a third of the way)."""
+        s = self.scene
+        m = s.model
+        low, high = m.actuator_ctrlrange[s.arm_act].T
+        limited = m.actuator_ctrllimited[s.arm_act].astype(bool)
+        beyond = limited & (
+            (segment.q.min(axis=0) < low - 1e-6) | (segment.q.max(axis=0) > high + 1e-6)
+        )
+        if beyond.any():
+            j = int(np.flatnonzero(beyond)[0])
+            raise InvalidPlanError(
+                f"segment {segment.name!r} takes {m.actuator(int(s.arm_act[j])).name} outside its "
+                f"servo range [{low[j]:.3f}, {high[j]:.3f}]"
+            )
+
+    def _setpoints(
+        self, segment: ArmSegment | GuardedSegment, n: int
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Servo set-points for each physics step of a segment and their velocity
+        feed-forward."""
         t = np.arange(1, n + 1) * self.dt
         qd = np.gradient(segment.q, segment.t, axis=0)
         cols = range(segment.q.shape[1])
@@ -82,10 +108,17 @@ class Executor:
         if self._offset is not None:  # start where a guarded move stopped, fading to the plan
             q = q + np.outer(1.0 - np.arange(1, n + 1) / n, self._offset)
             self._offset = None
-        return q + self.scene.servo_lag * v
+        return q, self.scene.servo_lag * v
 
-    def _step(self, trace: Trace) -> None:
+    def _step(
+        self, trace: Trace, target: np.ndarray, feed_forward: np.ndarray | None = None
+    ) -> None:
+        """One physics step with the arm servos commanded to ``target``."""
         s = self.scene
+        ctrl = target if feed_forward is None else target + feed_forward
+        if self._integral is not None:
+            ctrl = ctrl + self._integral.shift(target, s.data.qpos[s.arm_qpos])
+        s.data.ctrl[s.arm_act] = ctrl
         mujoco.mj_step(s.model, s.data)
         trace.sim_steps += 1
         if trace.sim_steps % self._trace_every == 0:
@@ -98,17 +131,17 @@ class Executor:
                 self.on_sample(s)
 
     def _arm(self, segment: ArmSegment, trace: Trace) -> np.ndarray:
-        for target in self._setpoints(segment, self._steps(segment)):
-            self.scene.data.ctrl[self.scene.arm_act] = target
-            self._step(trace)
+        for target, feed_forward in zip(
+            *self._setpoints(segment, self._steps(segment)), strict=True
+        ):
+            self._step(trace, target, feed_forward)
         return segment.q[-1]
 
     def _hand(self, segment: HandSegment, trace: Trace) -> np.ndarray:
         s = self.scene
         s.set_hand(segment.arm, segment.posture)
-        s.data.ctrl[s.arm_act] = self._hold
         for _ in range(self._steps(segment)):
-            self._step(trace)
+            self._step(trace, self._hold)
         if segment.posture != "open":  # a close (or a pre-shape): log what the hand now holds
             s.record_grasp(segment.arm)
         return self._hold
@@ -120,9 +153,10 @@ class Executor:
         start = self._force_world(segment.sensor)
         needed = max(1, int(round(segment.debounce_s / self.dt)))
         held = 0
-        for target in self._setpoints(segment, self._steps(segment)):
-            s.data.ctrl[s.arm_act] = target
-            self._step(trace)
+        for target, feed_forward in zip(
+            *self._setpoints(segment, self._steps(segment)), strict=True
+        ):
+            self._step(trace, target, feed_forward)
             pushed = float((self._force_world(segment.sensor) - start) @ direction)
             held = held + 1 if pushed > segment.threshold else 0
             if held >= needed:
@@ -148,10 +182,15 @@ class Executor:
         start = float(s.data.time)
         self._hold = s.data.ctrl[s.arm_act].copy()
         self._offset: np.ndarray | None = None
+        if self._integral is not None:
+            self._integral.reset()
         s.tcp_reference = {
             arm: (np.asarray(t, dtype=float) + start, np.asarray(poses, dtype=float))
             for arm, (t, poses) in plan.tcp_reference.items()
         }
+        for segment in plan.segments:  # refused before anything moves
+            if isinstance(segment, (ArmSegment, GuardedSegment)):
+                self._check_range(segment)
         for segment in plan.segments:
             follow = self._dispatch.get(type(segment))
             if follow is None:
@@ -161,9 +200,8 @@ class Executor:
                 )
             self._hold = follow(self, segment, trace)
         trace.execution_s = float(s.data.time) - start
-        s.data.ctrl[s.arm_act] = self._hold  # settle at the last set-point, without feed-forward
-        for _ in range(int(round(SETTLE_S / self.dt))):
-            self._step(trace)
+        for _ in range(int(round(SETTLE_S / self.dt))):  # at the last set-point, no feed-forward
+            self._step(trace, self._hold)
         _check_stable(s)
         return trace
 

@@ -140,6 +140,9 @@ class RobotSpec:
     """Sensors added to the composed model (a wrist force/torque sensor for guarded moves)."""
     base: MobileBaseSpec | None = None
     """A planar mobile base, or None for a robot fixed at ``base_pos``/``base_yaw``."""
+    servo_integral: tuple[tuple[str, float, float], ...] = ()
+    """(joint, i gain in N m / (rad s), clamp of the integral term in N m) of each servo with
+    integral action (:class:`~lfd_bench.sim.servo.IntegralAction`); the others are PD only."""
 
     @property
     def base_joints(self) -> tuple[str, ...]:
@@ -299,6 +302,19 @@ PR2 = RobotSpec(
     max_joint_velocity=1.0,
     # Torso 0.2 m up, head tilted 1 rad down at the table.
     fixed=(("torso_lift", 0.2), ("head_pan", 0.0), ("head_tilt", 1.0)),
+    # The i gains and clamps of the PR2's arm trajectory controllers (PR2/pr2_robot
+    # pr2_controller_configuration: pr2_arm_controllers.yaml), beside their p gains (the MJCF's kp):
+    # a load the arm carries or pushes is worked off instead of leaving a steady-state error.
+    servo_integral=tuple(
+        (f"{side}_{joint}", ki, clamp)
+        for side in ("l", "r")
+        for joint, ki, clamp in zip(
+            _PR2_ARM,
+            (800.0, 700.0, 600.0, 450.0, 300.0, 300.0, 300.0),
+            (4, 4, 4, 4, 2, 2, 2),
+            strict=True,
+        )
+    ),
 )
 
 _ROBOTS: dict[str, RobotSpec] = {r.name: r for r in (UR5_2F85, PR2)}

@@ -25,6 +25,7 @@ from lfd_bench.sim.bodies import prefixed_root, subtree_mask
 from lfd_bench.sim.markers import add_marker
 from lfd_bench.sim.placement import particle_lattice
 from lfd_bench.sim.robots import RobotSpec, get_robot
+from lfd_bench.sim.servo import IntegralAction
 from lfd_bench.tasks import ObjectSpec, TaskSpec
 
 if TYPE_CHECKING:
@@ -35,6 +36,7 @@ def get_demonstrator(name: str) -> Demonstrator:
     from lfd_bench.demo.demonstrators import get_demonstrator as lookup
 
     return lookup(name)
+
 
 SETTLE_S = 0.3
 """Seconds a freshly placed scene runs before a trial starts, so nothing starts in penetration."""
@@ -382,6 +384,20 @@ class Scene:
     @property
     def settle_steps(self) -> int:
         return int(round(SETTLE_S / self.model.opt.timestep))
+
+    def integral_action(self) -> IntegralAction | None:
+        """The integral term of the arm servos whose robot's controllers are PID (None when
+        every servo is PD only); a fresh integrator, for one executor."""
+        gains = {joint: (ki, clamp) for joint, ki, clamp in self.robot.servo_integral}
+        if not gains:
+            return None
+        unknown = set(gains) - set(self.robot.arm_joints)
+        if unknown:
+            raise ValueError(
+                f"servo_integral names joints the robot does not plan: {sorted(unknown)}"
+            )
+        ki, clamp = zip(*(gains.get(j, (0.0, 0.0)) for j in self.robot.arm_joints), strict=True)
+        return IntegralAction(self.model, self.arm_act, ki, clamp)
 
     @property
     def servo_lag(self) -> np.ndarray:
