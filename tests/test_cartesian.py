@@ -136,3 +136,33 @@ def test_only_the_right_arm_moves() -> None:
     data.qpos[:] = planner.full(path[-1])
     mujoco.mj_kinematics(model, data)
     assert np.linalg.norm(data.site(SITE).xpos - goal.pos) < 1e-3
+
+
+def test_follow_passes_a_via_point_just_out_of_reach_but_not_a_goal() -> None:
+    """A copied trajectory's intermediate waypoints may be missed by up to ``via_pos``; its
+    last waypoint is held to the IK tolerance."""
+    planner, _ = _setup()
+    start = planner.forward(R_HOME)
+    out = np.array([1.0, 0.0, 0.0])
+
+    def residual(d: float) -> float:
+        _, pos_err, _ = planner._solve(Pose(start.pos + d * out, start.quat), R_HOME, 200)
+        return pos_err
+
+    lo, hi = 0.0, 1.0  # bisect for the edge of the reach along +x, hand pointing down
+    assert residual(hi) > 0.05
+    for _ in range(30):
+        mid = (lo + hi) / 2
+        lo, hi = (mid, hi) if residual(mid) < 2e-4 else (lo, mid)
+    beyond = Pose(start.pos + (hi + 0.004) * out, start.quat)
+    assert 0.001 < residual(hi + 0.004) < 0.01
+    back = Pose(start.pos + 0.5 * hi * out, start.quat)
+    poses = [start, Pose(start.pos + 0.75 * hi * out, start.quat), beyond, back]
+    with pytest.raises(PlanningError, match="residual"):
+        planner.follow(poses, R_HOME)
+    path = planner.follow(poses, R_HOME, via_pos=0.01)
+    assert np.linalg.norm(planner.forward(path[-1]).pos - back.pos) < 1e-3
+    nearest = min(np.linalg.norm(planner.forward(q).pos - beyond.pos) for q in path)
+    assert 0.001 < nearest < 0.01  # the via point was passed, as near as the arm gets
+    with pytest.raises(PlanningError, match="residual"):
+        planner.follow(poses[:3], R_HOME, via_pos=0.01)  # the goal itself out of reach

@@ -31,6 +31,7 @@ SPLIT_DEPTH = 2
 ANGLE_SPACING = 0.1
 """Largest rotation (rad) between consecutive waypoints of a straight line."""
 
+
 def interpolate(start: Pose, goal: Pose, spacing: float, angle_spacing: float) -> list[Pose]:
     """Poses from ``start`` to ``goal`` (both included), at most ``spacing`` m and
     ``angle_spacing`` rad apart: position linear, orientation by slerp."""
@@ -103,14 +104,19 @@ class CartesianPlanner(SiteIK):
         q_init: np.ndarray,
         spacing: float = 0.02,
         angle_spacing: float = ANGLE_SPACING,
+        via_pos: float = ACCEPT_POS,
     ) -> np.ndarray:
         """Joint path through a pose trajectory resampled (:func:`resample`) so waypoints are
-        >= ``spacing`` apart, solved like :meth:`straight_line`."""
-        return self._track(resample(poses, spacing, angle_spacing), q_init, "trajectory")
+        >= ``spacing`` apart, solved like :meth:`straight_line`. Every waypoint but the last is
+        accepted within ``via_pos`` (m) of its position: a copied human trajectory's waypoints
+        are via points, and the last is its goal."""
+        return self._track(resample(poses, spacing, angle_spacing), q_init, "trajectory", via_pos)
 
     # ----------------------------------------------------------------------------------------
 
-    def _track(self, targets: list[Pose], q_init: np.ndarray, what: str) -> np.ndarray:
+    def _track(
+        self, targets: list[Pose], q_init: np.ndarray, what: str, via_pos: float = ACCEPT_POS
+    ) -> np.ndarray:
         """Joints at every target, warm-started from the previous one. Where consecutive
         solutions differ by more than ``max_jump`` the span is split (up to twice, into 4 and
         then 16 steps) before it counts as a branch flip: near a redundant arm's awkward poses a
@@ -118,20 +124,24 @@ class CartesianPlanner(SiteIK):
         split points join the path, so it stays continuous."""
         q = self._joints(q_init)
         out: list[np.ndarray] = []
+        last = len(targets) - 1
         for i, target in enumerate(targets):
-            where = f"Cartesian {what} of {self.site} at waypoint {i}/{len(targets) - 1}"
+            where = f"Cartesian {what} of {self.site} at waypoint {i}/{last}"
+            tol = ACCEPT_POS if i in (0, last) else via_pos
             if i == 0:
-                q = self._accept(target, q, where)
+                q = self._accept(target, q, where, tol)
                 out.append(q)
                 continue
-            steps = self._span(targets[i - 1], target, q, where, depth=0)
+            steps = self._span(targets[i - 1], target, q, where, 0, tol, via_pos)
             out.extend(steps)
             q = steps[-1]
         return np.asarray(out)
 
-    def _accept(self, target: Pose, q0: np.ndarray, where: str) -> np.ndarray:
+    def _accept(
+        self, target: Pose, q0: np.ndarray, where: str, pos_tol: float = ACCEPT_POS
+    ) -> np.ndarray:
         q, pos_err, rot_err = self._solve(target, q0, max_iters=100)
-        if pos_err > ACCEPT_POS or rot_err > ACCEPT_ROT:
+        if pos_err > pos_tol or rot_err > ACCEPT_ROT:
             raise PlanningError(
                 f"{where.replace(' at ', ' fails at ')} {np.round(target.pos, 3).tolist()}: "
                 f"residual {pos_err * 1000:.1f} mm, {np.degrees(rot_err):.1f} deg"
@@ -139,10 +149,18 @@ class CartesianPlanner(SiteIK):
         return q
 
     def _span(
-        self, start: Pose, goal: Pose, q: np.ndarray, where: str, depth: int
+        self,
+        start: Pose,
+        goal: Pose,
+        q: np.ndarray,
+        where: str,
+        depth: int,
+        tol: float = ACCEPT_POS,
+        via_pos: float = ACCEPT_POS,
     ) -> list[np.ndarray]:
-        """Solutions from ``start`` (solved as ``q``) to ``goal``, split where a joint jumps."""
-        q_new = self._accept(goal, q, where)
+        """Solutions from ``start`` (solved as ``q``) to ``goal`` (within ``tol``; the split
+        points between within ``via_pos``), split where a joint jumps."""
+        q_new = self._accept(goal, q, where, tol)
         jump = np.abs(q_new - q)
         j = int(np.argmax(jump))
         if jump[j] <= self.max_jump:
@@ -157,6 +175,8 @@ class CartesianPlanner(SiteIK):
         for k in range(1, SPLIT + 1):
             u = k / SPLIT
             mid = Pose(start.pos + u * (goal.pos - start.pos), slerp(start.quat, goal.quat, u))
-            out.extend(self._span(prev, mid, q, where, depth + 1))
+            out.extend(
+                self._span(prev, mid, q, where, depth + 1, tol if k == SPLIT else via_pos, via_pos)
+            )
             q, prev = out[-1], mid
         return out
