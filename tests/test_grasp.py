@@ -100,8 +100,8 @@ class RecordingExecutor(Executor):
         self.obj = obj
         self.rel: list[np.ndarray] = []
 
-    def _step(self, trace) -> None:
-        super()._step(trace)
+    def _step(self, trace, *command) -> None:
+        super()._step(trace, *command)
         self.rel.append(object_in_tcp(self.scene, self.obj))
 
 

@@ -9,14 +9,16 @@ import numpy as np
 import pytest
 
 from lfd_bench.geometry import Pose
-from lfd_bench.perception.boxes import box_separation
+from lfd_bench.perception.boxes import ObjectBox, box_separation, box_shell
 from lfd_bench.suites.oip.learner.program import Follow, Grasp, Program, ProgramStep
 from lfd_bench.suites.oip.learner.transfer import (
     CONTACT_APPROACH_M,
+    CONTACT_HAND_M,
     CONTACT_PRESS_M,
     Transfer,
     _ArmState,
     close_contact,
+    contact_normal,
 )
 
 STEADY = np.array([0.06, 0.06, 0.10])
@@ -76,6 +78,20 @@ def test_a_push_already_in_the_box_is_backed_out_to_the_press() -> None:
     assert box_separation(closed[-1], PUSHED, steady, STEADY)[0] == pytest.approx(-CONTACT_PRESS_M)
 
 
+def test_a_slanted_push_is_closed_across_the_face_not_along_the_slant() -> None:
+    """A copied approach 35 degrees off the face (the tracked hand's turn times its lever arm)
+    is closed along the face's normal: the box meets the face where it was headed, not 4 mm
+    further along it."""
+    goals, steady = _push(0.006, np.array([0.7, 1.0, 0.0]))
+    closed = close_contact(goals, PUSHED, steady, STEADY)
+    assert box_separation(closed[-1], PUSHED, steady, STEADY)[0] == pytest.approx(-CONTACT_PRESS_M)
+    assert closed[-1].pos[0] == pytest.approx(goals[-1].pos[0], abs=1e-12)
+    first, normal, gap = contact_normal(goals, PUSHED, steady, STEADY)
+    assert np.allclose(normal, [0.0, 1.0, 0.0]) and gap == pytest.approx(0.006)
+    goals, steady = _push(0.006, np.array([1.0, 0.4, 0.0]))  # 68 degrees off: not at this face
+    assert contact_normal(goals, PUSHED, steady, STEADY) is None
+
+
 @pytest.mark.parametrize(
     ("gap", "direction"),
     [(0.006, np.array([0.0, 0.0, -1.0])), (0.05, np.array([0.0, 1.0, 0.0]))],
@@ -121,3 +137,50 @@ def test_an_arm_that_moves_after_the_other_arms_lead_in_waits_at_its_start() -> 
     assert np.allclose(lead.q[:, 2:], start_r)
     assert np.allclose(main.q[0, 2:], start_r) and np.allclose(main.q[-1, 2:], end_r)
     assert np.allclose(lead.q[-1, :2], mid_l) and np.allclose(main.q[-1, :2], end_l)
+
+
+def test_a_box_shell_covers_the_faces_of_its_box() -> None:
+    points = box_shell(np.array([0.1, 0.06, 0.04]), 0.01)
+    half = np.array([0.05, 0.03, 0.02])
+    assert np.allclose(points.min(axis=0), -half) and np.allclose(points.max(axis=0), half)
+    on_a_face = np.isclose(np.abs(points), half).any(axis=1)
+    assert on_a_face.all()
+    gaps = np.diff(np.unique(points[:, 0]))
+    assert gaps.max() <= 0.01 + 1e-12
+
+
+def _push_program(ends_in_contact: bool) -> tuple[Program, SimpleNamespace]:
+    """The left hand grasps the steady box, the right the pushed one, and the right's follow
+    ends with the pushed box against the steady box's -y face."""
+    eye = Pose(np.zeros(3), np.array([1.0, 0.0, 0.0, 0.0]))
+    touching = Pose(np.array([0.0, -(0.03 + 0.025), -0.015]), eye.quat)  # in the steady box
+    steps = (
+        ProgramStep(0.0, 1.0, left=Grasp("left", "box_steady", eye)),
+        ProgramStep(1.0, 2.0, right=Grasp("right", "box_pushed", eye)),
+        ProgramStep(2.0, 3.0, right=Follow("right", "box_steady", (touching, touching),
+                                           (2.0, 3.0), ends_in_contact)),
+    )  # fmt: skip
+    planned = SimpleNamespace(
+        boxes={"box_steady": ObjectBox(np.zeros(3), STEADY),
+               "box_pushed": ObjectBox(np.zeros(3), PUSHED)},
+        now={"box_steady": _yawed([0.6, 0.1, 0.8], 0.3),
+             "box_pushed": _yawed([0.6, -0.2, 0.785], -0.2)},
+    )  # fmt: skip
+    return Program("oip/arrange-boxes-v1", steps), planned
+
+
+def test_grasps_keep_off_where_the_other_box_and_its_hand_come_at_the_contact() -> None:
+    program, planned = _push_program(ends_in_contact=True)
+    steady = Transfer._contact_partner_points(planned, program, 0, "box_steady")
+    # The pushed box's place at the contact, in the steady box's frame: beyond its -y face, and
+    # grown sideways (x) by the room of the other hand's fingers, not into the steady box.
+    assert steady[:, 1].max() == pytest.approx(-0.03, abs=1e-9)
+    assert steady[:, 1].min() == pytest.approx(-0.03 - 0.05, abs=1e-9)
+    assert steady[:, 0].max() == pytest.approx(0.035 + CONTACT_HAND_M, abs=1e-9)
+    pushed = Transfer._contact_partner_points(planned, program, 1, "box_pushed")
+    assert pushed[:, 1].min() == pytest.approx(0.025, abs=1e-9)  # the steady box, ahead
+    assert pushed[:, 0].max() == pytest.approx(0.03 + CONTACT_HAND_M, abs=1e-9)
+    # Nothing to keep off once the follow is past, or when the boxes never touch.
+    assert len(Transfer._contact_partner_points(planned, program, 2, "box_pushed")) == 0
+    program, planned = _push_program(ends_in_contact=False)
+    assert len(Transfer._contact_partner_points(planned, program, 0, "box_steady")) == 0

@@ -70,6 +70,9 @@
       <geom class="g_collision" type="box" size="0.03 0.028 0.04" pos="0 0 0.045"/>
       <!-- PR2 gripper_tool_frame: 0.18 m from the palm, between the fingertip pads. -->
       <site name="pinch" pos="0 0 0.18"/>
+      <!-- Wrist force/torque sensor frame: the mounting face (the sensors are added by the robot
+           spec; the stock PR2 has none here, see lfd_bench.sim.robots.PR2). -->
+      <site name="ft" pos="0 0 0"/>
       <!--
         Each jaw body sits at the finger-joint height (0.07691) with its origin on the plane of
         its pad's inner face at full opening (x = +-0.045). The finger link is set back 7 mm from

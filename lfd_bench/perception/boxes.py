@@ -93,3 +93,19 @@ def box_separation(
         if gap > best:
             best, best_axis = gap, n
     return best, best_axis
+
+
+def box_shell(extent: np.ndarray, spacing: float) -> np.ndarray:
+    """Points on the surface of a box of size ``extent`` centred at the origin (its own axes),
+    at most ``spacing`` apart along each face: an obstacle cloud for a box-shaped region."""
+    half = np.asarray(extent, dtype=float) / 2
+    axes = [np.linspace(-h, h, max(2, int(np.ceil(2 * h / spacing)) + 1)) for h in half]
+    faces = []
+    for k in range(3):
+        i, j = [a for a in range(3) if a != k]
+        u, v = np.meshgrid(axes[i], axes[j], indexing="ij")
+        for side in (-half[k], half[k]):
+            face = np.empty((u.size, 3))
+            face[:, i], face[:, j], face[:, k] = u.ravel(), v.ravel(), side
+            faces.append(face)
+    return np.unique(np.vstack(faces), axis=0)

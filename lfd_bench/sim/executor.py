@@ -105,9 +105,9 @@ class Executor:
         cols = range(segment.q.shape[1])
         q = np.stack([np.interp(t, segment.t, segment.q[:, j]) for j in cols], axis=1)
         v = np.stack([np.interp(t, segment.t, qd[:, j]) for j in cols], axis=1)
-        if self._offset is not None:  # start where a guarded move stopped, fading to the plan
-            q = q + np.outer(1.0 - np.arange(1, n + 1) / n, self._offset)
-            self._offset = None
+        if self._stopped is not None:  # start where a guarded move stopped, fading to the plan
+            q = q + np.outer(1.0 - np.arange(1, n + 1) / n, self._stopped - segment.q[0])
+            self._stopped = None
         return q, self.scene.servo_lag * v
 
     def _step(
@@ -162,7 +162,7 @@ class Executor:
             if held >= needed:
                 trace.guard_stops.append((segment.name, float(s.data.time)))
                 stopped = s.arm_q()
-                self._offset = stopped - segment.q[-1]
+                self._stopped = stopped
                 return stopped
         return segment.q[-1]
 
@@ -181,7 +181,8 @@ class Executor:
         trace = Trace()
         start = float(s.data.time)
         self._hold = s.data.ctrl[s.arm_act].copy()
-        self._offset: np.ndarray | None = None
+        self._stopped: np.ndarray | None = None
+        """Joints where the last guarded move stopped, until the next joint segment starts."""
         if self._integral is not None:
             self._integral.reset()
         s.tcp_reference = {

@@ -302,6 +302,14 @@ PR2 = RobotSpec(
     max_joint_velocity=1.0,
     # Torso 0.2 m up, head tilted 1 rad down at the table.
     fixed=(("torso_lift", 0.2), ("head_pan", 0.0), ("head_tilt", 1.0)),
+    # A force sensor at each wrist (the hand's mounting face), which the stock PR2 lacks (its
+    # grippers have fingertip pressure pads and an accelerometer): our addition, so that a box
+    # pushed against another stops on contact (the oip transfer's guarded push) instead of by
+    # position alone, as the paper's robot did.
+    sensors=(
+        SensorSpec("left_wrist_force", "force", "hand:ft", arm="left"),
+        SensorSpec("right_wrist_force", "force", "hand:ft", arm="right"),
+    ),
     # The i gains and clamps of the PR2's arm trajectory controllers (PR2/pr2_robot
     # pr2_controller_configuration: pr2_arm_controllers.yaml), beside their p gains (the MJCF's kp):
     # a load the arm carries or pushes is worked off instead of leaving a steady-state error.

@@ -48,7 +48,7 @@ import numpy as np
 
 from lfd_bench.exceptions import PlanningError
 from lfd_bench.geometry import Pose
-from lfd_bench.perception.boxes import ObjectBox, box_separation, boxes_of
+from lfd_bench.perception.boxes import ObjectBox, box_separation, box_shell, boxes_of
 from lfd_bench.planning.cartesian import CartesianPlanner
 from lfd_bench.planning.collision import CollisionChecker
 from lfd_bench.planning.grasps import (
@@ -61,7 +61,7 @@ from lfd_bench.planning.grasps import (
     surface_cloud,
     to_pinch_site,
 )
-from lfd_bench.planning.plan import ArmSegment, HandSegment, Plan, Segment
+from lfd_bench.planning.plan import ArmSegment, GuardedSegment, HandSegment, Plan, Segment
 from lfd_bench.planning.retime import retime, synchronise
 from lfd_bench.planning.rrt import rrt_connect
 from lfd_bench.sim.bodies import prefixed_root
@@ -146,50 +146,112 @@ FOLLOW_TOUCH_M = 0.003
 """How deep a followed trajectory may graze the world (a forearm brushing the table top while the
 wrist copies the person's pour): touching, not going through. Moves keep clear; a follow is the
 demonstration's shape, and no other turn of it may exist."""
-CONTACT_PRESS_M = 0.010
+FOLLOW_VIA_M = 0.01
+"""How far a followed trajectory's intermediate waypoints may be missed where the arm cannot
+reach them exactly (its last is held to the IK tolerance, 1 mm). Our addition: the person lifts a
+cup or swings a pour higher or wider than the PR2's arm reaches with the gripper turned as the
+hand was, and the authors' executor gives no rule for a waypoint out of reach; a follow is the
+demonstration's shape, and a centimetre off its apex keeps that shape."""
+CONTACT_PRESS_M = 0.003
 """How far past touching a follow that ends in contact aims (the held object's box into its
-reference's): the servoed arm stops a few millimetres short of its goal under the contact's
-push back, and the grip lets the object lag as much again."""
+reference's): the grip lets the object lag a little behind the hand. The PR2's PID servos track
+the goal under the contact's push back (:class:`~lfd_bench.sim.servo.IntegralAction`), so a
+deeper press only stores force in the contact, which kicks the box away when the hand lets go
+(10 mm did: boxes pressed 3 mm into each other sprang 1-2 cm apart)."""
 CONTACT_APPROACH_M = 0.03
 """The final stretch of a follow over which the gap is closed, ramping in."""
+CONTACT_GUARD_START_M = 0.01
+"""With a wrist force sensor, a follow that ends in contact stops this far short of where the
+boxes were seen to touch, and a guarded push goes on from there ..."""
+CONTACT_GUARD_REACH_M = 0.015
+"""... at most this far past it (perception's error, a few millimetres, and the grip's give) ..."""
+CONTACT_GUARD_SPEED_M_S = 0.01
+"""... slowly (1 cm/s), ..."""
+CONTACT_GUARD_N = 3.0
+"""... until the reference pushes back this hard (N) against the push: contact. Dragging the
+pushed box over the table reads well under a newton once it slides; 3 N holds the boxes together
+without shoving the steadied box out of its grip."""
+CONTACT_HAND_M = 0.03
+"""How far beside a contact partner's box its hand's fingers may be (a finger 2 cm thick on the
+box's side, and some room): no grasp of the other object reaches there at the contact."""
 CONTACT_MAX_SHIFT_M = 0.03
 """A gap wider than this is no perception error to close: the follow is left as demonstrated."""
 
 
-def close_contact(
+def final_approach(goals: list[Pose]) -> tuple[int, np.ndarray] | None:
+    """Where a follow's final ``CONTACT_APPROACH_M`` begins and its horizontal direction (unit),
+    or None when that approach is mostly vertical (a put-down, closed by gravity)."""
+    if len(goals) < 2:
+        return None
+    end = goals[-1].pos
+    far = [i for i, g in enumerate(goals) if np.linalg.norm(g.pos - end) >= CONTACT_APPROACH_M]
+    first = far[-1] if far else 0
+    motion = end - goals[first].pos
+    horizontal = np.array([motion[0], motion[1], 0.0])
+    if np.linalg.norm(horizontal) < max(0.005, 0.5 * np.linalg.norm(motion)):
+        return None
+    return first, horizontal / np.linalg.norm(horizontal)
+
+
+def contact_normal(
     goals: list[Pose], held_extent: np.ndarray, reference: Pose, ref_extent: np.ndarray
+) -> tuple[int, np.ndarray, float] | None:
+    """For a follow that should end with its held object against its reference: where its
+    final approach begins, the horizontal normal (unit) of the reference's face it comes at,
+    pointing the way the held object closes the gap, and the gap (m; negative: overlap). None
+    where the approach is vertical, comes at the face more than 60 degrees off its normal, or
+    ends further off than ``CONTACT_MAX_SHIFT_M``: nothing a perception error explains.
+
+    The gap is measured across the face the held object comes at (the face axis the boxes are
+    furthest apart along, :func:`~lfd_bench.perception.boxes.box_separation`). It is closed
+    along that face's normal, not along the copied approach: the object's copied positions
+    inherit the tracked hand's orientation error times the hand's lever arm (10 cm), which over
+    the last 3 cm turned one approach 45 degrees off the face."""
+    approach = final_approach(goals)
+    if approach is None:
+        return None
+    first, d = approach
+    gap, n = box_separation(goals[-1], held_extent, reference, ref_extent)
+    n = np.array([n[0], n[1], 0.0])
+    if abs(gap) > CONTACT_MAX_SHIFT_M or np.linalg.norm(n) < 0.5:
+        return None
+    n = n / np.linalg.norm(n)
+    if n @ d < 0.5:
+        return None
+    return first, n, float(gap)
+
+
+def close_contact(
+    goals: list[Pose],
+    held_extent: np.ndarray,
+    reference: Pose,
+    ref_extent: np.ndarray,
+    press: float = CONTACT_PRESS_M,
 ) -> list[Pose]:
     """A follow's box goals of the held object, its last stretch shifted so that the object
-    ends pressed ``CONTACT_PRESS_M`` into its reference along the final horizontal approach.
+    ends pressed ``press`` into its reference across the face it comes at (a negative press
+    ends that far short: where a guarded push takes over).
 
     The paper's robot pushes one box until it touches the other (Huang, Fox & Cakmak 2017,
     §VII-A 5: "moves a box to place it in contact with another box"); a program copied from
     one filmed demonstration ends wherever the depth tracker saw the boxes, 4-6 mm apart, and
     the steadied box may sit a few millimetres from where it was seen. Our addition: a follow
     that the demonstration ended touching (:attr:`Follow.ends_in_contact`) keeps its shape and
-    has its final ``CONTACT_APPROACH_M`` bent by the perceived gap plus the press. Vertical
-    approaches are left alone: a put-down is closed by gravity when the gripper opens."""
-    if len(goals) < 2:
+    has its final ``CONTACT_APPROACH_M`` bent by the perceived gap plus the press, along the
+    face's normal (:func:`contact_normal`). Vertical approaches are left alone: a put-down is
+    closed by gravity when the gripper opens."""
+    contact = contact_normal(goals, held_extent, reference, ref_extent)
+    if contact is None:
         return goals
-    end = goals[-1].pos
-    far = [i for i, g in enumerate(goals) if np.linalg.norm(g.pos - end) >= CONTACT_APPROACH_M]
-    first = far[-1] if far else 0  # where the final approach begins
+    first, n, gap = contact
     back = goals[first].pos
-    motion = end - back
-    horizontal = np.array([motion[0], motion[1], 0.0])
-    if np.linalg.norm(horizontal) < max(0.005, 0.5 * np.linalg.norm(motion)):
-        return goals
-    d = horizontal / np.linalg.norm(horizontal)
-    # The gap is measured across the face the held object comes at (the face axis the boxes are
-    # furthest apart along) and closed along the approach.
-    gap, n = box_separation(goals[-1], held_extent, reference, ref_extent)
-    if abs(gap) > CONTACT_MAX_SHIFT_M or n @ d < 0.5:
-        return goals
-    shift = (gap + CONTACT_PRESS_M) / float(n @ d)
+    motion = goals[-1].pos - back
+    d = motion / max(float(np.linalg.norm(motion)), 1e-9)
     along = np.array([float((g.pos - back) @ d) for g in goals])
     weight = np.clip(along / max(float(motion @ d), 1e-9), 0.0, 1.0)
     weight[:first] = 0.0
-    return [Pose(g.pos + w * shift * d, g.quat) for g, w in zip(goals, weight, strict=True)]
+    shift = (gap + press) * n
+    return [Pose(g.pos + w * shift, g.quat) for g, w in zip(goals, weight, strict=True)]
 
 
 @cache
@@ -230,6 +292,17 @@ class _ArmState:
     demo_grasp: Grasp | None = None
     held_round: bool = False
     """The held object is radially symmetric: its goals may turn about its axis (relaxed IK)."""
+
+
+@dataclass(frozen=True)
+class _GuardPlan:
+    """A guarded push of one arm: its joint path, timing, the force sensor it stops on and the
+    direction (world) of the force that ends it."""
+
+    t: np.ndarray
+    q: np.ndarray
+    sensor: str
+    direction: tuple[float, float, float]
 
 
 @dataclass
@@ -464,6 +537,49 @@ class Transfer:
             out.append(local)
         return np.vstack(out)
 
+    def _contact_partner_points(self, program: Program, index: int, obj: str) -> np.ndarray:
+        """Surface points, in ``obj``'s body frame, of each object that a later follow ending in
+        contact (:attr:`Follow.ends_in_contact`) brings against ``obj``, where it will then be
+        relative to ``obj``: grasp obstacles, so that neither hand closes on the face the other
+        object comes to touch. Our addition to the grasp score of Huang, Fox & Cakmak (2017,
+        §VI-B), which weighs only the object's present neighbours: a steadied box gripped with
+        its fingertips past the face the pushed box comes to leaves them between the two boxes,
+        where the pushed box or the other hand's fingertips then meet them. The partner's box
+        is grown sideways by ``CONTACT_HAND_M``, the room the other hand's fingers take on its
+        sides (the grasp score's fingers are open, and closed ones sit further in)."""
+        held: dict[str, Grasp] = {}
+        out = [np.zeros((0, 3))]
+        for k, step in enumerate(program.steps):
+            for action in step.actions():
+                if isinstance(action, Grasp):
+                    held[action.arm] = action
+                elif isinstance(action, Ungrasp):
+                    held.pop(action.arm, None)
+                elif isinstance(action, Follow) and action.ends_in_contact and k > index:
+                    grasp = held.get(action.arm)
+                    ref = action.reference
+                    if grasp is None or ref not in self.boxes or obj not in (grasp.object, ref):
+                        continue
+                    mover = grasp.object
+                    if mover == ref:
+                        continue
+                    at_contact = {
+                        ref: self.now[ref],
+                        mover: self.now[ref]
+                        @ object_in_reference(action.trajectory[-1], grasp.ee_in_object),
+                    }
+                    partner = mover if obj == ref else ref
+                    pose = at_contact[partner]
+                    # Grown across the contact, not along it (the axis facing obj) or upward.
+                    facing = pose.rotation.T @ (at_contact[obj].pos - pose.pos)
+                    grow = np.full(3, 2 * CONTACT_HAND_M)
+                    grow[[2, int(np.argmax(np.abs(facing[:2])))]] = 0.0
+                    shell = box_shell(self.boxes[partner].extent + grow, TABLE_GRID_M)
+                    body = self.boxes[obj].body_pose(at_contact[obj])
+                    world = shell @ pose.rotation.T + pose.pos
+                    out.append((world - body.pos) @ body.rotation)
+        return np.vstack(out)
+
     def _future_goals(self, program: Program, index: int, arm: str, grasp: Grasp) -> list[Pose]:
         """Box poses the grasped object must take later in the program (for reachability)."""
         goals: list[Pose] = []
@@ -527,7 +643,13 @@ class Transfer:
                     return k / len(poses)
             return 1.0
 
-        obstacles = np.vstack([self._table_points(obj), self._neighbour_points(obj)])
+        obstacles = np.vstack(
+            [
+                self._table_points(obj),
+                self._neighbour_points(obj),
+                self._contact_partner_points(program, index, obj),
+            ]
+        )
         tool, score = select_grasp(
             cloud, GripperGeometry(), obstacles, demo_wrist, reachable, self.rng,
             max_reachability_calls=12, max_wrist_distance=DEMO_WRIST_RADIUS_M,
@@ -589,37 +711,92 @@ class Transfer:
             return path, k
         raise failure or PlanningError(f"{arm} arm: no turn {only} of {state.held}")
 
+    def _force_sensor(self, arm: str) -> str | None:
+        """The force sensor at an arm's wrist, if the robot has one."""
+        for sensor in self.robot.sensors:
+            if sensor.kind == "force" and sensor.hand_site and self.robot.sensor_arm(sensor) == arm:
+                return sensor.name
+        return None
+
     def _follow(
         self, arm: str, action: Follow, only: int | None = None
-    ) -> tuple[np.ndarray, np.ndarray, float, int]:
+    ) -> tuple[np.ndarray, np.ndarray, float, int, _GuardPlan | None]:
         """Follow the demonstrated trajectory of the held object; a round object's whole
         trajectory may be turned about its axis (relaxed IK), by the smallest turn that works.
         ``only``: try that turn alone. Returns the lead-in to the trajectory's start, the tracked
-        trajectory, the demonstrated duration and the index of the turn taken."""
+        trajectory, the demonstrated duration, the index of the turn taken and, for a follow
+        that ends in contact on an arm with a wrist force sensor, the guarded push that closes
+        it (:meth:`_guarded_push`)."""
         state = self.arms[arm]
         goals = [
             self._object_goal(arm, action.reference, ee, state.demo_grasp)
             for ee in action.trajectory
         ]
+        guard_on: tuple[str, np.ndarray] | None = None
         if action.ends_in_contact and action.reference != state.held:
+            sensor = self._force_sensor(arm)
             goals = close_contact(
                 goals,
                 self.boxes[state.held].extent,
                 self.now[action.reference],
                 self.boxes[action.reference].extent,
+                press=CONTACT_PRESS_M if sensor is None else -CONTACT_GUARD_START_M,
             )
+            contact = None if sensor is None else contact_normal(
+                goals,
+                self.boxes[state.held].extent,
+                self.now[action.reference],
+                self.boxes[action.reference].extent,
+            )  # fmt: skip
+            if sensor is not None and contact is not None:
+                guard_on = (sensor, contact[1])
         turns = list(enumerate(relaxed_yaw_options(state.pinch_in_object, state.held_round)))
         failure: PlanningError | None = None
         for k, pinch_in_box in turns[:FOLLOW_TURNS] if only is None else turns[only : only + 1]:
             pinches = [g @ pinch_in_box for g in goals]
+            before = state.q
             try:
                 lead, path = self._follow_pinches(arm, pinches, action.reference)
+                guard = None if guard_on is None else self._guarded_push(
+                    arm, pinches[-1], *guard_on, action.reference
+                )  # fmt: skip
             except PlanningError as exc:
+                state.q = before
                 failure = failure or exc
                 continue
-            self.now[state.held] = pinches[-1] @ state.pinch_in_object.inverse()
-            return lead, path, float(action.times[-1] - action.times[0]), k
+            end = pinches[-1]
+            if guard_on is not None:  # the held box ends where it touches, as far as we know
+                end = Pose(end.pos + CONTACT_GUARD_START_M * guard_on[1], end.quat)
+            self.now[state.held] = end @ state.pinch_in_object.inverse()
+            return lead, path, float(action.times[-1] - action.times[0]), k, guard
         raise failure or PlanningError(f"{arm} arm: no turn {only} of {state.held}")
+
+    def _guarded_push(
+        self, arm: str, start: Pose, sensor: str, direction: np.ndarray, reference: str
+    ) -> _GuardPlan:
+        """A slow straight push of the held object from ``start`` (pinch site) along the
+        follow's final approach, ``CONTACT_GUARD_START_M`` to where the boxes were seen to touch
+        and ``CONTACT_GUARD_REACH_M`` beyond, that the executor ends once the wrist sensor feels
+        ``CONTACT_GUARD_N`` against the push. Our addition, on a sensor the stock PR2 lacks: a
+        push planned from a filmed demonstration and a depth estimate ends a few millimetres off
+        either way, and pressed by position alone the two boxes either stop short or store the
+        press and spring apart when the hands let go."""
+        state = self.arms[arm]
+        reach = CONTACT_GUARD_START_M + CONTACT_GUARD_REACH_M
+        goal = Pose(start.pos + reach * direction, start.quat)
+        path = self._planner(arm).straight_line(start, goal, state.q, spacing=0.005)
+        checker = self._carrying_checker(arm, reference, margin=-FOLLOW_TOUCH_M)
+        hit = next((i for i in path_samples(path) if not checker.is_free(path[i])), None)
+        if hit is not None:
+            a, b, depth = checker.contacts(path[hit])[0]
+            raise PlanningError(
+                f"{arm} arm: the guarded push collides ({a}–{b} {depth * 1000:+.0f} mm)"
+            )
+        touch = int(round((len(path) - 1) * CONTACT_GUARD_START_M / reach))
+        state.q = path[touch]  # where the push should stop; the executor starts from where it did
+        t = np.linspace(0.0, reach / CONTACT_GUARD_SPEED_M_S, len(path))
+        force = -np.asarray(direction, dtype=float)
+        return _GuardPlan(t, path, sensor, (float(force[0]), float(force[1]), float(force[2])))
 
     def _follow_pinches(
         self, arm: str, pinches: list[Pose], reference: str
@@ -633,9 +810,11 @@ class Transfer:
         planner = self._planner(arm)
         try:
             try:
-                path = planner.follow(pinches, state.q)
+                path = planner.follow(pinches, state.q, via_pos=FOLLOW_VIA_M)
             except PlanningError:  # a branch flip between sparse waypoints: track more densely
-                path = planner.follow(pinches, state.q, spacing=0.01, angle_spacing=0.03)
+                path = planner.follow(
+                    pinches, state.q, spacing=0.01, angle_spacing=0.03, via_pos=FOLLOW_VIA_M
+                )
         except PlanningError:
             state.q = start
             raise
@@ -703,7 +882,7 @@ class Transfer:
         touch: str | None = None
         while True:
             try:
-                pre, timed, closing, turns = self._step_motions(program, index, forced)
+                pre, timed, closing, turns, guards = self._step_motions(program, index, forced)
             except PlanningError:
                 if not forced:  # the step as planned first: its failure is the step's
                     raise
@@ -712,7 +891,12 @@ class Transfer:
                 moving = self._synchronised(arm_names, timed, step_index=index)
                 where = self._arms_touch(arm_names, timed, moving)
                 if where is None:
-                    return [*pre, *moving, *(self._gripper(arm, "closed") for arm in closing)]
+                    pushes = [
+                        self._guarded_segment(arm_names, arm, guard, index)
+                        for arm, guard in guards.items()
+                    ]
+                    grippers = [self._gripper(arm, "closed") for arm in closing]
+                    return [*pre, *moving, *pushes, *grippers]
                 if alternatives is None:
                     touch = where
                     alternatives = sorted(
@@ -737,20 +921,23 @@ class Transfer:
 
     def _step_motions(
         self, program: Program, index: int, forced: dict[str, int]
-    ) -> tuple[list[Segment], dict[str, list], list[str], dict[str, int | None]]:
+    ) -> tuple[
+        list[Segment], dict[str, list], list[str], dict[str, int | None], dict[str, _GuardPlan]
+    ]:
         """Each arm's motion in a step, retimed: (segments before the motion (grippers
         opening), per arm its slices ((t, q) or None each), arms whose grippers close after it,
         per arm the turn index its held round object took in a move or follow (None
-        otherwise)). ``forced``: per arm, the turn to take. A follow's lead-in to its first pose
-        is a slice of its own, before the step's main slice, so that two follows start together
-        and keep the demonstrated pace side by side (stirring while pouring) however long one
-        arm's lead-in is."""
+        otherwise), the guarded pushes that end the step's follows). ``forced``: per arm, the
+        turn to take. A follow's lead-in to its first pose is a slice of its own, before the
+        step's main slice, so that two follows start together and keep the demonstrated pace
+        side by side (stirring while pouring) however long one arm's lead-in is."""
         step = program.steps[index]
         vmax = self.robot.max_joint_velocity
         pre: list[Segment] = []
         timed: dict[str, list[tuple[np.ndarray, np.ndarray] | None]] = {}
         closing: list[str] = []
         turns: dict[str, int | None] = {}
+        guards: dict[str, _GuardPlan] = {}
         for arm in [a.name for a in self.robot.arms]:
             action = step.action(arm)
             start_q = self.arms[arm].q.copy()
@@ -761,7 +948,11 @@ class Transfer:
             elif isinstance(action, Move):
                 path, turn = self._carry(arm, action, only=forced.get(arm))
             elif isinstance(action, Follow):
-                lead, path, min_duration, turn = self._follow(arm, action, only=forced.get(arm))
+                lead, path, min_duration, turn, guard = self._follow(
+                    arm, action, only=forced.get(arm)
+                )
+                if guard is not None:
+                    guards[arm] = guard
             elif isinstance(action, Ungrasp):
                 pre.append(self._gripper(arm, "open"))
                 path = self._retreat(arm)
@@ -778,7 +969,7 @@ class Transfer:
             timed[arm] = slices
         if all(s[0] is None for s in timed.values()):  # no lead-in: one slice
             timed = {arm: s[1:] for arm, s in timed.items()}
-        return pre, timed, closing, turns
+        return pre, timed, closing, turns, guards
 
     def _arms_touch(
         self, arm_names: list[str], timed: dict, moving: list[ArmSegment]
@@ -808,6 +999,18 @@ class Transfer:
                         f"{segment.t[i]:.1f} s of {segment.t[-1]:.1f} s"
                     )
         return None
+
+    def _guarded_segment(
+        self, arm_names: list[str], arm: str, guard: _GuardPlan, step_index: int
+    ) -> GuardedSegment:
+        """A guarded push as a plan segment: the other arm holds where the step left it."""
+        q = np.hstack(
+            [guard.q if a == arm else np.tile(self.arms[a].q, (len(guard.t), 1)) for a in arm_names]
+        )
+        return GuardedSegment(
+            f"step {step_index + 1} push", guard.t, q, guard.sensor, guard.direction,
+            CONTACT_GUARD_N,
+        )  # fmt: skip
 
     def _gripper(self, arm: str, posture: str) -> HandSegment:
         index = [a.name for a in self.robot.arms].index(arm)
