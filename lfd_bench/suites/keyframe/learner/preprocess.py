@@ -57,6 +57,9 @@ def _window_median_mad(col: np.ndarray, window: int) -> tuple[np.ndarray, np.nda
     """
     half = window // 2
     windows = np.lib.stride_tricks.sliding_window_view(np.pad(col, half, mode="edge"), window)
+    if not np.isnan(col).any():  # the same numbers, without nanmedian's masked-array cost (10x)
+        med = np.median(windows, axis=1)
+        return med, np.median(np.abs(windows - med[:, None]), axis=1)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)  # all-NaN windows give NaN
         med = np.nanmedian(windows, axis=1)
