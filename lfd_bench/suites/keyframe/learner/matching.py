@@ -39,6 +39,23 @@ EVENTS = ("open_jaw", "close_jaw", "keyframe")
 
 
 @dataclass(frozen=True)
+class Spread:
+    """One standard deviation of each feature over a library member's own demonstrations
+    (|SE| and S, E distances in mm, bend unitless, pose change in degrees). A member whose
+    demonstrations range widely in a feature (small to large amplitudes) is not far from a
+    segment that differs from its mean in that feature by as much as they do."""
+
+    se: float = 0.0
+    bend: float = 0.0
+    pose: float = 0.0
+    start: float = 0.0
+    end: float = 0.0
+
+    def to_dict(self) -> dict[str, float]:
+        return {k: float(getattr(self, k)) for k in ("se", "bend", "pose", "start", "end")}
+
+
+@dataclass(frozen=True)
 class Template:
     """A library primitive or a segment to match: S, M, E, start/end pose, optional event."""
 
@@ -48,6 +65,8 @@ class Template:
     euler_start: np.ndarray = field(default_factory=lambda: np.zeros(3))
     euler_end: np.ndarray = field(default_factory=lambda: np.zeros(3))
     event: str | None = None
+    spread: Spread | None = None
+    """For a library member fitted from several demonstrations: how much they vary."""
 
     def __post_init__(self) -> None:
         if self.event is not None and self.event not in EVENTS:
@@ -91,18 +110,22 @@ class MatchResult:
 
 
 def deviation(x: Template, member: Template, w: MatchWeights = MatchWeights()) -> float:
-    """Normalised feature deviation between a segment and one library member."""
+    """Normalised feature deviation between a segment and one library member: each difference
+    in units of the weights' scale or, where larger, of the member's own spread."""
     fx, fm = x.features, member.features
+    sp = member.spread or Spread()
     terms = [
-        (fx.se_distance - fm.se_distance) / w.se_scale,
+        (fx.se_distance - fm.se_distance) / max(w.se_scale, sp.se),
         (fx.bend - fm.bend)
-        / w.bend_scale
+        / max(w.bend_scale, sp.bend)
         * min(1.0, min(fx.extent, fm.extent) / w.bend_min_extent),
-        (fx.pose_change - fm.pose_change) / w.pose_scale,
+        (fx.pose_change - fm.pose_change) / max(w.pose_scale, sp.pose),
     ]
-    pos = w.position_weight / w.position_scale
-    terms.append(pos * float(np.linalg.norm(fx.start - fm.start)))
-    terms.append(pos * float(np.linalg.norm(fx.end - fm.end)))
+    if w.position_weight:
+        terms.append(w.position_weight * float(np.linalg.norm(fx.start - fm.start))
+                     / max(w.position_scale, sp.start))  # fmt: skip
+        terms.append(w.position_weight * float(np.linalg.norm(fx.end - fm.end))
+                     / max(w.position_scale, sp.end))  # fmt: skip
     return float(np.sqrt(np.sum(np.square(terms))))
 
 
