@@ -23,6 +23,7 @@ from __future__ import annotations
 from collections import Counter
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
+from functools import cache
 from typing import Any
 
 import mujoco
@@ -38,10 +39,12 @@ from lfd_bench.planning.ik import SiteIK
 from lfd_bench.planning.plan import ArmSegment, HandSegment, Plan, Segment
 from lfd_bench.sim.motion import minimum_jerk
 from lfd_bench.sim.placement import demo_placement
+from lfd_bench.suites.keyframe.action_layer import shipped_action_layer
 from lfd_bench.suites.keyframe.learner.features import classify
 from lfd_bench.suites.keyframe.learner.gmm import fit_primitive
 from lfd_bench.suites.keyframe.learner.gmr import generalised_trajectory
-from lfd_bench.suites.keyframe.learner.matching import Template, match
+from lfd_bench.suites.keyframe.learner.library import PrimitiveLibrary, fit_from_demonstrations
+from lfd_bench.suites.keyframe.learner.matching import Template
 from lfd_bench.suites.keyframe.learner.segmentation import ARMS, ArmRecording, arm_recording
 from lfd_bench.suites.keyframe.learner.skill import JawCommand, Primitive
 from lfd_bench.tasks import TaskSpec
@@ -457,15 +460,36 @@ def plan_skill(
 # ------------------------------------------------------------------------------------------------
 
 
+@cache
+def default_library() -> PrimitiveLibrary:
+    """Table 1's library fitted from the shipped action layer (recorded once per process)."""
+    return fit_from_demonstrations(shipped_action_layer())
+
+
 @register("gmm-primitives")
 class GmmPrimitivesLearner:
     """Keyframe-segmented GMM/GMR action primitives (Cui et al. 2024)."""
 
     name = "gmm-primitives"
 
-    def fit(self, demos: Sequence[Demonstration], task: TaskSpec) -> GmmPrimitivesSkill:
+    def fit_library(
+        self, demos_by_task: dict[str, Sequence[Demonstration]], tasks: Sequence[TaskSpec]
+    ) -> dict[str, Any]:
+        """Table 1's library from the action layer's 14 x 10 takes (§4.2-§4.3), not from the
+        tasks' demonstrations: the paper builds it beforehand and matches every task against
+        it. The harness saves it once per run beside the skills."""
+        del demos_by_task, tasks
+        return default_library().to_dict()
+
+    def fit(
+        self,
+        demos: Sequence[Demonstration],
+        task: TaskSpec,
+        library: dict[str, Any] | None = None,
+    ) -> GmmPrimitivesSkill:
         if not demos:
             raise InvalidDemoFileError("gmm-primitives needs at least one demonstration")
+        lib = default_library() if library is None else PrimitiveLibrary.from_dict(library)
         objects = {n: p.pos for n, p in demo_placement(task).items()}
         primitives: dict[str, list[Primitive]] = {}
         jaw: list[JawCommand] = []
@@ -476,7 +500,7 @@ class GmmPrimitivesLearner:
             recs = [recs[i] for i in used]
             fs = [float(demos[i].meta["frame_hz"]) for i in used]
             report[f"demos_used/{arm}"] = float(len(used))
-            prims, consistency = _fit_arm(arm, recs, fs)
+            prims, consistency = _fit_arm(arm, recs, fs, lib)
             primitives[arm] = prims
             report[f"match_consistency/{arm}"] = consistency
             n_events = len(recs[0].jaw)
@@ -487,16 +511,33 @@ class GmmPrimitivesLearner:
         _bind_releases(primitives, jaw)
         return GmmPrimitivesSkill(primitives, sorted(jaw, key=lambda j: j.t), report)
 
-    def skill_from_dict(self, data: dict[str, Any], task: TaskSpec) -> GmmPrimitivesSkill:
+    def skill_from_dict(
+        self, data: dict[str, Any], task: TaskSpec, library: dict[str, Any] | None = None
+    ) -> GmmPrimitivesSkill:
+        del library  # a skill holds its matched primitives; it needs no library to plan
         return GmmPrimitivesSkill.from_dict(data, task)
 
 
-def _fit_arm(arm: str, recs: list[ArmRecording], fs: list[float]) -> tuple[list[Primitive], float]:
-    """The arm's primitives from its segments over the demonstrations, and the fraction of
-    demonstration segments matched to their own library primitive."""
+HOLD_LABEL = "hold"
+"""What a segment without motion is matched as: no Table 1 primitive (the hand waits)."""
+
+
+def _match(template: Template, arm: str, lib: PrimitiveLibrary) -> tuple[str, float]:
+    if template.features.extent < HOLD_MM:
+        return HOLD_LABEL, 0.0
+    result = lib.match(template, arm)
+    return result.primitive_id, result.deviation
+
+
+def _fit_arm(
+    arm: str, recs: list[ArmRecording], fs: list[float], lib: PrimitiveLibrary
+) -> tuple[list[Primitive], float]:
+    """The arm's primitives from its segments over the demonstrations, each matched against
+    Table 1's library, and the fraction of the demonstrations' own segments that match the same
+    primitive as their generalised segment (every demonstration decomposes the same way)."""
     n_seg = len(recs[0].cuts) - 1
-    library: dict[str, Template] = {}
-    fitted: list[tuple[np.ndarray, np.ndarray, np.ndarray, float, float]] = []
+    hits, total = 0, 0
+    prims = []
     for k in range(n_seg):
         parts = [r.pos[r.cuts[k] : r.cuts[k + 1] + 1] for r in recs]
         if max(_extent(p) for p in parts) * 1000.0 < HOLD_MM:  # the hand waits: no GMM needed
@@ -508,23 +549,15 @@ def _fit_arm(arm: str, recs: list[ArmRecording], fs: list[float]) -> tuple[list[
         q1 = _mean_quat([r.quat[r.cuts[k + 1]] for r in recs])
         t0 = float(np.mean([r.cuts[k] / f for r, f in zip(recs, fs, strict=True)]))
         t1 = float(np.mean([r.cuts[k + 1] / f for r, f in zip(recs, fs, strict=True)]))
-        library[f"{arm}/{k}"] = Template.from_trajectory(
-            traj * 1000.0, np.array([_euler_deg(q0), _euler_deg(q1)])
-        )
-        fitted.append((traj, q0, q1, t0, t1))
-    hits, total = 0, 0
-    for r in recs:
-        for k in range(n_seg):
-            part = r.pos[r.cuts[k] : r.cuts[k + 1] + 1] * 1000.0
-            eu = _euler_deg(r.quat[[r.cuts[k], r.cuts[k + 1]]])
-            if len(part) < 3:
-                continue
-            hits += match(Template.from_trajectory(part, eu), library).primitive_id == f"{arm}/{k}"
-            total += 1
-    prims = []
-    for k, (traj, q0, q1, t0, t1) in enumerate(fitted):
-        template = library[f"{arm}/{k}"]
-        result = match(template, library)
+        template = Template.from_trajectory(traj * 1000.0, np.array([_euler_deg(q0),
+                                                                     _euler_deg(q1)]))  # fmt: skip
+        name, dev = _match(template, arm, lib)
+        for r, part in zip(recs, parts, strict=True):
+            if name != HOLD_LABEL and len(part) >= 3:
+                eu = _euler_deg(r.quat[[r.cuts[k], r.cuts[k + 1]]])
+                own = Template.from_trajectory(part * 1000.0, eu)
+                hits += _match(own, arm, lib)[0] == name
+                total += 1
         f = template.features
         cls = classify(f)
         s, m, e = template.start / 1000.0, template.middle / 1000.0, template.end / 1000.0
@@ -538,7 +571,7 @@ def _fit_arm(arm: str, recs: list[ArmRecording], fs: list[float]) -> tuple[list[
         else:
             path, points = "arc", (s, m, e)
         prims.append(Primitive(arm, cls.label, path, points, q0, q1, t0, t1, _progress(traj),
-                               result.primitive_id, result.deviation))  # fmt: skip
+                               name, dev))  # fmt: skip
     return prims, (hits / total if total else 1.0)
 
 
