@@ -1,21 +1,42 @@
 """The ``gmm-primitives`` learner (Cui et al. 2024, §4): keyframe segments, GMM/GMR, matching.
 
-``fit`` takes every motion-capture demonstration of a task:
+The action layer comes first (§4.2-§4.3): Table 1's library of 14 primitives, fitted from the
+action layer's 14 x 10 motion-captured takes (:mod:`..action_layer`, :mod:`.library`: per
+primitive a GMM over (time, position) by EM with K by hand, its GMR trajectory and its S, M, E
+template). :meth:`GmmPrimitivesLearner.fit_library` gives it to the harness, which saves it once
+per run beside the skills; ``fit`` without one fits it once per process.
+
+``fit`` then takes every motion-capture demonstration of a task (the task layer, §4.4):
 
 1. each arm's streams are cleaned and cut at the keyframe gestures (:mod:`.segmentation`);
 2. segment *k* of an arm, over all demonstrations, is encoded by a GMM over (time, position)
    (K by BIC) and regressed by GMR (§4.3, eq. 1-10): the generalised trajectory of that segment;
-3. each generalised trajectory becomes a library template (S, M, E, pose; §4.5), and every
-   demonstration's own segments are matched against the library (§4.5 step 4);
-4. the skill is, per arm, the chain of matched primitives (a line or arc by the radius rule of
-   §4.5 step 2), with the grasp and release events of the jaw streams; a primitive ending where
-   a hand closes is bound to the object nearest that point in the demonstration scene.
+3. its template (S, M, E, pose; §4.5) is matched against Table 1's library (§4.5 step 4; a
+   left-arm segment through the arms' mirror symmetry), and so is every demonstration's own
+   segment k (``match_consistency``: the fraction that names the same primitive);
+4. the skill is, per arm, the chain of matched primitives, each planned as a line or an arc by
+   the radius rule of §4.5 step 2 (R > 5000 mm: a line), with the grasp and release events of
+   the jaw streams; a primitive ending where a hand closes is bound to the object nearest that
+   point in the demonstration scene.
 
-Deviation from the paper, said plainly: the paper's library is built beforehand from 14 action
-primitives x 10 demonstrations each (Table 1); ours is built from the task's own demonstrations,
-so matching here checks that every demonstration decomposes the same way (``match_consistency``)
-more than it chooses between unrelated primitives. A shared 14-primitive library (through the
-harness's ``fit_library``) can replace it later.
+Deviation from the paper, said plainly:
+
+- The matched name (``Primitive.matched``) describes a segment; it does not change how it is
+  planned: every motion is planned in Cartesian space as a line or arc by §4.5 steps 1-2 from
+  its own S, M, E (``Primitive.label`` is that rule's class), and only the move to the first
+  start is a joint-space "get ready". Matching adds the S and E positions (in 200 mm units) to
+  the paper's |SE|, R and pose change, because with those alone the primitives that differ only
+  by where they happen (reach out, large operation and pull back; get ready and back to origin)
+  are confused: 67.9 % of held-out action-layer takes matched, against 88.6 % with positions
+  (README, keyframe section, for the confusion matrices).
+- The action layer's takes are the synthetic person's, scripted from Table 1's remarks and
+  Table 5's points (``scripted_demos/keyframe/action-primitives.toml``); the paper does not
+  publish its own. The library's names agree with Table 7's for 4 of the picking task's 10
+  moves (the right hand's reach, both lifts and its withdrawal) and with Table 2's for both
+  halves of the circle; the left hand's container moves, which Table 5's via points bend
+  through A2/D2, match arcs or small operations where Table 7 says large straight lines, and
+  the descent onto the cylinder (Table 7 step 8, "big operation/arc") matches "pull back/arc":
+  the action layer has no large operation that ends low.
 """
 
 from __future__ import annotations
