@@ -93,8 +93,11 @@ progress. An arc or terminal curve bends once more within the stroke: 5. The lar
 arcs sweep up to 330 deg (closed loops like the paper's circle, §5.1): 7, about one per 50 deg
 of sweep. The attitude change barely moves the hand: 3 (rest, twist, rest). Jaw and keyframe
 takes are nearly still: closing approaches its block first (3), opening and the flag hold (2).
-Checked against BIC over 1-8 (:func:`.gmm.choose_k_bic`), which picks more Gaussians for the
-long takes: they fit the takes' different amplitudes, not the primitive's shape."""
+BIC over 1-8 (``bic=True``, :func:`.gmm.choose_k_bic`) disagrees: on the shipped takes it
+runs to the range's end, 8, for 8 of the 14 (the nearly still jaw and flag takes among them,
+where extra Gaussians fit the rests' tremor and the takes' different places) and picks 3 for
+three of the straight lines; held-out matching is about the same (0.900 against 0.886), so the
+hand-chosen K, which describes the primitive's shape, is kept."""
 GMM_POINTS = 100
 BIC_RANGE = range(1, 9)
 DEFAULT_WEIGHTS = MatchWeights(position_scale=200.0)
