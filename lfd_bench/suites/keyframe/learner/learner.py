@@ -535,7 +535,8 @@ class GmmPrimitivesLearner:
     def skill_from_dict(
         self, data: dict[str, Any], task: TaskSpec, library: dict[str, Any] | None = None
     ) -> GmmPrimitivesSkill:
-        del library  # a skill holds its matched primitives; it needs no library to plan
+        if library is not None:  # a resumed run's library is checked even though the skill,
+            PrimitiveLibrary.from_dict(library)  # holding its matched primitives, needs none
         return GmmPrimitivesSkill.from_dict(data, task)
 
 

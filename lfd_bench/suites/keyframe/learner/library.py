@@ -255,10 +255,15 @@ class PrimitiveLibrary:
         if not isinstance(data, dict) or data.get("format") != FORMAT:
             found = data.get("format") if isinstance(data, dict) else type(data).__name__
             raise InvalidLibraryFileError(f"{where}: format {found!r}, expected {FORMAT!r}")
-        if data.get("primitive_set") != list(primitive_set):
+        found = data.get("primitive_set")
+        if found != list(primitive_set):
+            have = set(found) if isinstance(found, list) else set()
+            missing = [n for n in primitive_set if n not in have]
+            extra = sorted(str(n) for n in have - set(primitive_set))
             raise InvalidLibraryFileError(
-                f"{where}: library for primitive set {data.get('primitive_set')!r}, "
-                f"this learner needs Table 1's {len(primitive_set)}: {list(primitive_set)!r}"
+                f"{where}: library for another primitive set (missing {missing or 'none'}, "
+                f"extra {extra or 'none'}{', other order' if not missing and not extra else ''});"
+                f" this learner needs Table 1's {len(primitive_set)} primitives"
             )
         try:
             members = {n: Member.from_dict(n, data["members"][n]) for n in primitive_set}

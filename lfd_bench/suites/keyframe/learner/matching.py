@@ -15,10 +15,15 @@ The deviation here is a weighted root sum of squares of normalised feature diffe
   amplitudes long is noise, so its term is scaled down by min(1, L / 50 mm), L the shorter
   extent of the two compared.
 - the pose change between start and end (scale 10 deg), the paper's step (3) feature.
-- the distances between the S points and between the E points (scale 100 mm). Our addition:
-  |SE|, R and pose change alone cannot tell Table 1's reach-out, large-operation and pull-back
-  straight lines apart, which differ only in where they start and end (their "Remark" column:
-  ready pose -> operating front pose, operating front -> back, after position -> end).
+- the distances between the S points and between the E points (scale 100 mm; Table 1's
+  library, :mod:`.library`, uses 200 mm). Our addition: |SE|, R and pose change alone cannot
+  tell Table 1's reach-out, large-operation and pull-back straight lines apart, which differ
+  only in where they start and end (their "Remark" column: ready pose -> operating front pose,
+  operating front -> back, after position -> end).
+
+A library member fitted from several demonstrations carries their :class:`Spread`; each of its
+differences is then measured in units of the larger of the scale above and that spread, so a
+primitive demonstrated over a range of amplitudes or places accepts a segment anywhere in it.
 """
 
 from __future__ import annotations
