@@ -167,3 +167,36 @@ def test_the_task_layer_circle_matches_a_large_operation_arc() -> None:
     assert [p.matched for p in moves] == ["large operation/arc"] * 2, skill.describe()
     with pytest.raises(InvalidLibraryFileError, match="primitive set"):
         learner.fit(demos, task, library=dict(library().to_dict(), primitive_set=["get ready"]))
+
+
+@pytest.mark.parametrize(
+    "edit, message",
+    [
+        (lambda t: t.replace('event = "open"', 'event = "wave"'), "event must be one of"),
+        (lambda t: t.replace("sweep_deg = [30.0, 70.0]", "sweep = [30.0, 70.0]", 1),
+         "unknown fields"),
+        (lambda t: t.replace("duration_s = [1.2, 1.6]", "duration_s = [1.6]", 1), "duration_s"),
+        (lambda t: t.replace('arm = "right"', 'arm = "middle"'), "arm must be one of"),
+    ],
+)  # fmt: skip
+def test_a_bad_action_layer_script_is_a_one_line_error(tmp_path, edit, message) -> None:
+    from lfd_bench.exceptions import InvalidTaskFileError
+    from lfd_bench.suites.keyframe.action_layer import default_script_path
+
+    path = tmp_path / "action-primitives.toml"
+    path.write_text(edit(default_script_path().read_text()))
+    with pytest.raises(InvalidTaskFileError, match=message) as exc:
+        load_action_script(path)
+    assert "\n" not in str(exc.value)
+
+
+def test_reading_a_skill_back_checks_the_runs_library() -> None:
+    from lfd_bench.learners.base import get_learner
+    from lfd_bench.suites import load
+    from lfd_bench.tasks import get_task
+
+    load("keyframe")
+    other = dict(library().to_dict(), primitive_set=list(TABLE_1[:-1]))
+    with pytest.raises(InvalidLibraryFileError, match=r"missing \['keyframe flag'\]"):
+        get_learner("gmm-primitives").skill_from_dict({}, get_task("keyframe/draw-circle-v1"),
+                                                      library=other)  # fmt: skip
