@@ -33,6 +33,7 @@ from lfd_bench.suites.keyframe.learner.library import (
     held_out_confusion,
     take_of,
 )
+from lfd_bench.suites.keyframe.learner.segmentation import arm_recording
 
 HELD_OUT_ACCURACY = 0.85
 """Measured 0.886 (124/140) with the learner's weights when the library was built; a drop
@@ -75,7 +76,9 @@ def test_a_take_is_a_demonstration_file_and_its_truth_is_not_read(tmp_path) -> N
         {k: v for k, v in again.meta.items() if not k.startswith("truth/")},
     )  # fmt: skip
     a, b = take_of(again), take_of(blind)
-    assert a.event == b.event == "open_jaw"  # the take starts with the block already held
+    assert a.event == b.event == "open_jaw"
+    jaw = arm_recording(again, "right").jaw  # the take starts with the block already held
+    assert [k for _, k in jaw] == ["close", "open"] and jaw[0][0] == 0
     np.testing.assert_array_equal(a.positions, b.positions)
 
 

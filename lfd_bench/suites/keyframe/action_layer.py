@@ -352,7 +352,8 @@ def matching_report(test_per_primitive: int = 3) -> str:
          replace(library.DEFAULT_WEIGHTS, position_weight=0.0)),
     ):  # fmt: skip
         c = library.held_out_confusion(takes, names, test_per_primitive, weights)
-        out += [f"{title}: fit on 7, match 3 of each primitive's 10 takes, 4 folds", c.format(), ""]
+        folds = f"{test_per_primitive} consecutive takes of each primitive held out per fold"
+        out += [f"{title}; {folds}", c.format(), ""]
     return "\n".join(out)
 
 

@@ -356,9 +356,11 @@ def held_out_confusion(
     weights: MatchWeights = DEFAULT_WEIGHTS,
     bic: bool = False,
 ) -> Confusion:
-    """Fit on all but the last ``test_per_primitive`` takes of each primitive, match those
-    (their amplitudes are then extrapolated: the takes step from small to large), repeated over
-    the k folds that hold out each block of ``test_per_primitive`` consecutive takes in turn."""
+    """Cross-validated matching: each fold holds out the next ``test_per_primitive``
+    consecutive takes of every primitive (for 10 takes and 3: takes 0-2, 3-5, 6-8, then 9), fits
+    the library on the rest and matches the held-out takes, so every take is matched once by a
+    library that never saw it. The takes step from small to large amplitudes, so a held-out
+    block lies partly outside the amplitudes fitted: harder than a random split."""
     idx: dict[str, list[int]] = {n: [] for n in TABLE_1}
     for i, n in enumerate(names):
         idx[n].append(i)
