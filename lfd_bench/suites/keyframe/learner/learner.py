@@ -1,21 +1,42 @@
 """The ``gmm-primitives`` learner (Cui et al. 2024, §4): keyframe segments, GMM/GMR, matching.
 
-``fit`` takes every motion-capture demonstration of a task:
+The action layer comes first (§4.2-§4.3): Table 1's library of 14 primitives, fitted from the
+action layer's 14 x 10 motion-captured takes (:mod:`..action_layer`, :mod:`.library`: per
+primitive a GMM over (time, position) by EM with K by hand, its GMR trajectory and its S, M, E
+template). :meth:`GmmPrimitivesLearner.fit_library` gives it to the harness, which saves it once
+per run beside the skills; ``fit`` without one fits it once per process.
+
+``fit`` then takes every motion-capture demonstration of a task (the task layer, §4.4):
 
 1. each arm's streams are cleaned and cut at the keyframe gestures (:mod:`.segmentation`);
 2. segment *k* of an arm, over all demonstrations, is encoded by a GMM over (time, position)
    (K by BIC) and regressed by GMR (§4.3, eq. 1-10): the generalised trajectory of that segment;
-3. each generalised trajectory becomes a library template (S, M, E, pose; §4.5), and every
-   demonstration's own segments are matched against the library (§4.5 step 4);
-4. the skill is, per arm, the chain of matched primitives (a line or arc by the radius rule of
-   §4.5 step 2), with the grasp and release events of the jaw streams; a primitive ending where
-   a hand closes is bound to the object nearest that point in the demonstration scene.
+3. its template (S, M, E, pose; §4.5) is matched against Table 1's library (§4.5 step 4; a
+   left-arm segment through the arms' mirror symmetry), and so is every demonstration's own
+   segment k (``match_consistency``: the fraction that names the same primitive);
+4. the skill is, per arm, the chain of matched primitives, each planned as a line or an arc by
+   the radius rule of §4.5 step 2 (R > 5000 mm: a line), with the grasp and release events of
+   the jaw streams; a primitive ending where a hand closes is bound to the object nearest that
+   point in the demonstration scene.
 
-Deviation from the paper, said plainly: the paper's library is built beforehand from 14 action
-primitives x 10 demonstrations each (Table 1); ours is built from the task's own demonstrations,
-so matching here checks that every demonstration decomposes the same way (``match_consistency``)
-more than it chooses between unrelated primitives. A shared 14-primitive library (through the
-harness's ``fit_library``) can replace it later.
+Deviation from the paper, said plainly:
+
+- The matched name (``Primitive.matched``) describes a segment; it does not change how it is
+  planned: every motion is planned in Cartesian space as a line or arc by §4.5 steps 1-2 from
+  its own S, M, E (``Primitive.label`` is that rule's class), and only the move to the first
+  start is a joint-space "get ready". Matching adds the S and E positions (in 200 mm units) to
+  the paper's |SE|, R and pose change, because with those alone the primitives that differ only
+  by where they happen (reach out, large operation and pull back; get ready and back to origin)
+  are confused: 67.9 % of held-out action-layer takes matched, against 88.6 % with positions
+  (README, keyframe section, for the confusion matrices).
+- The action layer's takes are the synthetic person's, scripted from Table 1's remarks and
+  Table 5's points (``scripted_demos/keyframe/action-primitives.toml``); the paper does not
+  publish its own. The library's names agree with Table 7's for 4 of the picking task's 10
+  moves (the right hand's reach, both lifts and its withdrawal) and with Table 2's for both
+  halves of the circle; the left hand's container moves, which Table 5's via points bend
+  through A2/D2, match arcs or small operations where Table 7 says large straight lines, and
+  the descent onto the cylinder (Table 7 step 8, "big operation/arc") matches "pull back/arc":
+  the action layer has no large operation that ends low.
 """
 
 from __future__ import annotations
@@ -23,6 +44,7 @@ from __future__ import annotations
 from collections import Counter
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
+from functools import cache
 from typing import Any
 
 import mujoco
@@ -38,10 +60,12 @@ from lfd_bench.planning.ik import SiteIK
 from lfd_bench.planning.plan import ArmSegment, HandSegment, Plan, Segment
 from lfd_bench.sim.motion import minimum_jerk
 from lfd_bench.sim.placement import demo_placement
+from lfd_bench.suites.keyframe.action_layer import shipped_action_layer
 from lfd_bench.suites.keyframe.learner.features import classify
 from lfd_bench.suites.keyframe.learner.gmm import fit_primitive
 from lfd_bench.suites.keyframe.learner.gmr import generalised_trajectory
-from lfd_bench.suites.keyframe.learner.matching import Template, match
+from lfd_bench.suites.keyframe.learner.library import PrimitiveLibrary, fit_from_demonstrations
+from lfd_bench.suites.keyframe.learner.matching import Template
 from lfd_bench.suites.keyframe.learner.segmentation import ARMS, ArmRecording, arm_recording
 from lfd_bench.suites.keyframe.learner.skill import JawCommand, Primitive
 from lfd_bench.tasks import TaskSpec
@@ -457,15 +481,36 @@ def plan_skill(
 # ------------------------------------------------------------------------------------------------
 
 
+@cache
+def default_library() -> PrimitiveLibrary:
+    """Table 1's library fitted from the shipped action layer (recorded once per process)."""
+    return fit_from_demonstrations(shipped_action_layer())
+
+
 @register("gmm-primitives")
 class GmmPrimitivesLearner:
     """Keyframe-segmented GMM/GMR action primitives (Cui et al. 2024)."""
 
     name = "gmm-primitives"
 
-    def fit(self, demos: Sequence[Demonstration], task: TaskSpec) -> GmmPrimitivesSkill:
+    def fit_library(
+        self, demos_by_task: dict[str, Sequence[Demonstration]], tasks: Sequence[TaskSpec]
+    ) -> dict[str, Any]:
+        """Table 1's library from the action layer's 14 x 10 takes (§4.2-§4.3), not from the
+        tasks' demonstrations: the paper builds it beforehand and matches every task against
+        it. The harness saves it once per run beside the skills."""
+        del demos_by_task, tasks
+        return default_library().to_dict()
+
+    def fit(
+        self,
+        demos: Sequence[Demonstration],
+        task: TaskSpec,
+        library: dict[str, Any] | None = None,
+    ) -> GmmPrimitivesSkill:
         if not demos:
             raise InvalidDemoFileError("gmm-primitives needs at least one demonstration")
+        lib = default_library() if library is None else PrimitiveLibrary.from_dict(library)
         objects = {n: p.pos for n, p in demo_placement(task).items()}
         primitives: dict[str, list[Primitive]] = {}
         jaw: list[JawCommand] = []
@@ -476,7 +521,7 @@ class GmmPrimitivesLearner:
             recs = [recs[i] for i in used]
             fs = [float(demos[i].meta["frame_hz"]) for i in used]
             report[f"demos_used/{arm}"] = float(len(used))
-            prims, consistency = _fit_arm(arm, recs, fs)
+            prims, consistency = _fit_arm(arm, recs, fs, lib)
             primitives[arm] = prims
             report[f"match_consistency/{arm}"] = consistency
             n_events = len(recs[0].jaw)
@@ -487,16 +532,34 @@ class GmmPrimitivesLearner:
         _bind_releases(primitives, jaw)
         return GmmPrimitivesSkill(primitives, sorted(jaw, key=lambda j: j.t), report)
 
-    def skill_from_dict(self, data: dict[str, Any], task: TaskSpec) -> GmmPrimitivesSkill:
+    def skill_from_dict(
+        self, data: dict[str, Any], task: TaskSpec, library: dict[str, Any] | None = None
+    ) -> GmmPrimitivesSkill:
+        if library is not None:  # a resumed run's library is checked even though the skill,
+            PrimitiveLibrary.from_dict(library)  # holding its matched primitives, needs none
         return GmmPrimitivesSkill.from_dict(data, task)
 
 
-def _fit_arm(arm: str, recs: list[ArmRecording], fs: list[float]) -> tuple[list[Primitive], float]:
-    """The arm's primitives from its segments over the demonstrations, and the fraction of
-    demonstration segments matched to their own library primitive."""
+HOLD_LABEL = "hold"
+"""What a segment without motion is matched as: no Table 1 primitive (the hand waits)."""
+
+
+def _match(template: Template, arm: str, lib: PrimitiveLibrary) -> tuple[str, float]:
+    if template.features.extent < HOLD_MM:
+        return HOLD_LABEL, 0.0
+    result = lib.match(template, arm)
+    return result.primitive_id, result.deviation
+
+
+def _fit_arm(
+    arm: str, recs: list[ArmRecording], fs: list[float], lib: PrimitiveLibrary
+) -> tuple[list[Primitive], float]:
+    """The arm's primitives from its segments over the demonstrations, each matched against
+    Table 1's library, and the fraction of the demonstrations' own segments that match the same
+    primitive as their generalised segment (every demonstration decomposes the same way)."""
     n_seg = len(recs[0].cuts) - 1
-    library: dict[str, Template] = {}
-    fitted: list[tuple[np.ndarray, np.ndarray, np.ndarray, float, float]] = []
+    hits, total = 0, 0
+    prims = []
     for k in range(n_seg):
         parts = [r.pos[r.cuts[k] : r.cuts[k + 1] + 1] for r in recs]
         if max(_extent(p) for p in parts) * 1000.0 < HOLD_MM:  # the hand waits: no GMM needed
@@ -508,23 +571,15 @@ def _fit_arm(arm: str, recs: list[ArmRecording], fs: list[float]) -> tuple[list[
         q1 = _mean_quat([r.quat[r.cuts[k + 1]] for r in recs])
         t0 = float(np.mean([r.cuts[k] / f for r, f in zip(recs, fs, strict=True)]))
         t1 = float(np.mean([r.cuts[k + 1] / f for r, f in zip(recs, fs, strict=True)]))
-        library[f"{arm}/{k}"] = Template.from_trajectory(
-            traj * 1000.0, np.array([_euler_deg(q0), _euler_deg(q1)])
-        )
-        fitted.append((traj, q0, q1, t0, t1))
-    hits, total = 0, 0
-    for r in recs:
-        for k in range(n_seg):
-            part = r.pos[r.cuts[k] : r.cuts[k + 1] + 1] * 1000.0
-            eu = _euler_deg(r.quat[[r.cuts[k], r.cuts[k + 1]]])
-            if len(part) < 3:
-                continue
-            hits += match(Template.from_trajectory(part, eu), library).primitive_id == f"{arm}/{k}"
-            total += 1
-    prims = []
-    for k, (traj, q0, q1, t0, t1) in enumerate(fitted):
-        template = library[f"{arm}/{k}"]
-        result = match(template, library)
+        template = Template.from_trajectory(traj * 1000.0, np.array([_euler_deg(q0),
+                                                                     _euler_deg(q1)]))  # fmt: skip
+        name, dev = _match(template, arm, lib)
+        for r, part in zip(recs, parts, strict=True):
+            if name != HOLD_LABEL and len(part) >= 3:
+                eu = _euler_deg(r.quat[[r.cuts[k], r.cuts[k + 1]]])
+                own = Template.from_trajectory(part * 1000.0, eu)
+                hits += _match(own, arm, lib)[0] == name
+                total += 1
         f = template.features
         cls = classify(f)
         s, m, e = template.start / 1000.0, template.middle / 1000.0, template.end / 1000.0
@@ -538,7 +593,7 @@ def _fit_arm(arm: str, recs: list[ArmRecording], fs: list[float]) -> tuple[list[
         else:
             path, points = "arc", (s, m, e)
         prims.append(Primitive(arm, cls.label, path, points, q0, q1, t0, t1, _progress(traj),
-                               result.primitive_id, result.deviation))  # fmt: skip
+                               name, dev))  # fmt: skip
     return prims, (hits / total if total else 1.0)
 
 
