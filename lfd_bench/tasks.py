@@ -210,7 +210,7 @@ def _parse_object(table: dict[str, Any], where: str) -> ObjectSpec:
     )
 
 
-PERCEPTION_MODES = ("vision", "depth", "oracle")
+PERCEPTION_MODES = ("vision", "depth", "features", "oracle")
 PLACEMENTS = ("random", "demonstrated")
 
 

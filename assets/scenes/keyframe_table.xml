@@ -21,7 +21,8 @@
   <visual>
     <headlight ambient="0.3 0.3 0.3" diffuse="0.3 0.3 0.3" specular="0 0 0"/>
     <quality shadowsize="2048"/>
-    <global offwidth="1280" offheight="960" azimuth="120" elevation="-25"/>
+    <!-- 1920 x 1080: the head Kinect2's colour image (lfd_bench/perception/features.py). -->
+    <global offwidth="1920" offheight="1080" azimuth="120" elevation="-25"/>
   </visual>
 
   <asset>

@@ -452,7 +452,7 @@ def _kabsch(src: np.ndarray, dst: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return rotation, dst_c - rotation @ src_c
 
 
-def _planar_kabsch(src: np.ndarray, dst: np.ndarray, rotate: bool) -> tuple[float, np.ndarray]:
+def planar_kabsch(src: np.ndarray, dst: np.ndarray, rotate: bool) -> tuple[float, np.ndarray]:
     """Yaw and x, y translation minimising the horizontal misfit (closed form of 2D Kabsch)."""
     src_c, dst_c = src[:, :2].mean(axis=0), dst[:, :2].mean(axis=0)
     s, t = src[:, :2] - src_c, dst[:, :2] - dst_c
@@ -515,7 +515,7 @@ def icp(
         if planar:
             # Solve the increment for the model already turned to the current yaw, so that
             # rotate=False keeps that yaw (not yaw 0): world = Rz(step) R src + (xy, z).
-            step, xy = _planar_kabsch(src @ rotation.T, dst, rotate)
+            step, xy = planar_kabsch(src @ rotation.T, dst, rotate)
             yaw += step
             new_rotation = Pose(np.zeros(3), yaw_quat(yaw)).rotation
             new_pos = np.array([xy[0], xy[1], pos[2]])
@@ -619,15 +619,26 @@ def assign_roles(
     """Give identical objects the roles of the demonstration objects they now stand nearest.
 
     The paper's rule for registration ("assign the objects' roles based on closeness to the
-    initial object poses in the original demonstration"): within each group of same-shape
-    models whose demonstration start poses are all known, the found poses are matched to the
-    roles minimising the summed distances to the roles' demo start positions (Hungarian method,
-    so two objects never take one role). Groups of one, and groups with a demo pose missing,
-    keep the size matcher's assignment. With fewer objects found than roles, the roles left
-    without an object are dropped from the result.
+    initial object poses in the original demonstration"), for each group of same-shape models
+    (``assign_group_roles``).
+    """
+    return assign_group_roles(estimates, _shape_groups(models), demo_poses)
+
+
+def assign_group_roles(
+    estimates: dict[str, Pose], groups: Sequence[Sequence[str]], demo_poses: dict[str, Pose]
+) -> dict[str, Pose]:
+    """Within each group of look-alike objects (names), hand the found poses to the roles.
+
+    Within each group whose demonstration start poses are all known, the found poses are
+    matched to the roles minimising the summed distances to the roles' demo start positions
+    (Hungarian method, so two objects never take one role). Groups of one, and groups with a
+    demo pose missing, keep the sensor's assignment. With fewer objects found than roles, the
+    roles left without an object are dropped from the result. Shared by every localiser that
+    cannot tell look-alikes apart (same size to a depth camera, same label to a colour one).
     """
     out = dict(estimates)
-    for group in _shape_groups(models):
+    for group in groups:
         if len(group) < 2 or any(name not in demo_poses for name in group):
             continue
         found = [name for name in group if name in estimates]

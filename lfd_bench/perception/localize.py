@@ -10,6 +10,9 @@ blurred and noisy and the calibration is off by a per-run rigid error
 ``depth`` (the OIP paper's method, below): model-based re-localisation from a depth image with a
 structured-light sensor's noise, quantisation and missing returns
 (:mod:`lfd_bench.sim.depth_noise`).
+``features`` (Cui et al. 2024's ``find_object_2d`` on a Kinect2): printed labels found by SIFT
+and a RANSAC homography in the colour image, placed with the registered, noisy depth
+(:mod:`lfd_bench.perception.features`).
 ``oracle``: the true pose plus configurable Gaussian noise, for fast runs and ablations.
 
 Sensor errors are on by default; pass ``sensor_noise=False`` (or ``None`` models) for exact
@@ -39,11 +42,13 @@ from lfd_bench.perception.depth import (
     register_nested,
     render_depth,
 )
+from lfd_bench.perception.features import FeaturePerception
 from lfd_bench.sim.camera import camera_extrinsics, camera_intrinsics, render_rgb
 from lfd_bench.sim.camera_noise import CALIBRATION, IMAGE_NOISE, CalibrationError, ImageNoise
 from lfd_bench.sim.depth_noise import KINECT_V1, DepthNoise
 from lfd_bench.sim.placement import demo_placement
 from lfd_bench.sim.scene import Scene
+from lfd_bench.tasks import PERCEPTION_MODES
 
 CALIBRATION_STREAM = 0xCA1
 """Second entry of the seed of a run's calibration error: ``[calibration_seed, this]``."""
@@ -275,9 +280,11 @@ def get_perception(
         return VisionPerception(calibration_seed=calibration_seed)
     if name == "depth":
         return DepthPerception(KINECT_V1 if sensor_noise else None)
+    if name == "features":
+        return FeaturePerception(*((KINECT_V1, IMAGE_NOISE) if sensor_noise else (None, None)))
     if name == "oracle":
         return OraclePerception(position_noise, yaw_noise)
-    raise UnknownNameError("perception", name, ["vision", "depth", "oracle"])
+    raise UnknownNameError("perception", name, list(PERCEPTION_MODES))
 
 
 def pose_errors(scene: Scene, estimates: dict[str, Pose]) -> dict[str, float]:
