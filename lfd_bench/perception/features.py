@@ -261,8 +261,9 @@ def match_labels(
     the matches left. The model is affine, not a full homography: a 4 cm label ~0.85 m away is
     seen in weak perspective (its scale changes by ~2 % across it, under a pixel), and the
     3-point affine samples find the ~10 true matches among the false ones far more reliably
-    than 4-point homographies, which on so few inliers fit wild outlines (measured: a third of
-    the trials). An instance with ``min_inliers`` or more whose outline is plausible
+    than 4-point homographies, which on so few inliers fit wild outlines (measured on the paper
+    split, one frame each: homographies kept 23 of 40 blocks, affine fits with the retries
+    below 38 of 40). An instance with ``min_inliers`` or more whose outline is plausible
     (``_plausible_quad``) and that ``accept`` takes (the caller's check, e.g. against depth) is
     kept, and its inliers and every match inside its outline leave the pool; a rejected fit
     gives up only its inliers. At most ``max_tries`` fits per key.

@@ -25,6 +25,9 @@ SUITE = Suite(
         MetricColumn("placements", "Placed", "placements", ".0f"),
         MetricColumn("position_error_mm", "ΔP", "position_error_mm", ".3f", "mm"),
         MetricColumn("pose_error_deg", "ΔO", "pose_error_deg", ".3f", "deg"),
+        # The blocks' localisation error (worst of the two, mean over trials), as the other
+        # suites report it; the paper says only that the Kinect2 is "millimetre-level" (§3).
+        MetricColumn("pose_error_mm", "Loc err", None, ".2f", "mm"),
     ),
     modules=(
         "lfd_bench.suites.keyframe.robot",
