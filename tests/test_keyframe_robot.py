@@ -463,7 +463,8 @@ def test_head_camera_sees_the_table_and_both_blocks() -> None:
     table = (geom_ids == m.geom("table_top").id).mean()
     assert table > 0.4, f"the table fills only {table:.0%} of the image"
     for name in ("cube", "cylinder"):
-        pixels = geom_ids == m.geom(f"{name}/shell").id
+        # The block and its printed label (its top face, lfd_bench/perception/features.py).
+        pixels = np.isin(geom_ids, [m.geom(f"{name}/shell").id, m.geom(f"{name}/label").id])
         assert pixels.sum() > 200, f"the {name} shows on {pixels.sum()} pixels"
         # Depth there is the block's distance along the optical axis (MuJoCo depth is z-depth).
         axis = -d.cam_xmat[cam].reshape(3, 3)[:, 2]
