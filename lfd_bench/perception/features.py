@@ -7,7 +7,8 @@ position is read from the registered depth image at the object's pixel. This mod
 pipeline, one small function per step:
 
 ``label_templates`` (the pictures, read from the compiled model's textures) ->
-``match_labels`` (SIFT, ratio test, RANSAC homographies, several instances of one picture) ->
+``match_labels`` (SIFT, ratio test, RANSAC fits of the picture's image, affine where
+find_object_2d fits a homography, several instances of one picture) ->
 ``place_label`` (depth on the label, the centre's ray onto the label's plane, heading from the
 label's outline, the label's offset to the body's origin) -> :class:`FeaturePerception`.
 
@@ -201,7 +202,8 @@ def label_templates(
 
 @dataclass(frozen=True, eq=False)
 class LabelMatch:
-    """One instance of a label in the image: the homography template pixel -> image pixel."""
+    """One instance of a label in the image: the 3x3 map template pixel -> image pixel (an
+    affine fit, kept as a homography matrix so a full one could take its place)."""
 
     key: str
     homography: np.ndarray
