@@ -26,7 +26,7 @@ def test_features_localisation(benchmark) -> None:
     scene = scene_for(TASK)
     seed = trial_seed(get_suite("keyframe").paper_seed, 0)
     prepare(scene, seed)
-    perception = FeaturePerception()
+    perception = FeaturePerception(calibration=None)  # the pipeline's own error, not the camera's
     perception.prepare(scene)
     rounds: list[int] = [0]
     errors: list[float] = []

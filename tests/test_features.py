@@ -3,9 +3,11 @@
 One compiled item-picking scene serves most tests: the head Kinect2's colour image (blurred,
 noisy) and its Kinect-class noisy depth, the 4 cm cube and cylinder with their printed labels.
 A placement is localised in ~1-2 s (SIFT on 1920 x 1080), so each test looks at few of them.
-Tolerances are a few times what was measured (paper split, 20 trials: mean 0.31 mm, worst
-0.64 mm; heading worst 2.7 degrees): a wrong label, a mirrored template or a lost top-face
-correction is off by centimetres.
+Most tests leave the camera's calibration error out, so that they measure the pipeline under
+the sensors' noise: tolerances are a few times what was measured so (paper split, 20 trials:
+mean 0.31 mm, worst 0.64 mm; heading worst 2.7 degrees), and a wrong label, a mirrored template
+or a lost top-face correction is off by centimetres. One test checks the error with the
+calibration error (2 mm, 0.2 degrees RMS) in the band it gives.
 """
 
 from __future__ import annotations
@@ -41,8 +43,8 @@ def scene() -> Scene:
 
 @pytest.fixture(scope="module")
 def perception(scene: Scene) -> features.FeaturePerception:
-    p = get_perception("features")
-    assert isinstance(p, features.FeaturePerception)
+    """Sensor noise on (colour and depth), calibration exact."""
+    p = features.FeaturePerception(calibration=None)
     p.prepare(scene)
     return p
 
@@ -81,6 +83,22 @@ def test_finds_each_block_within_millimetres(scene: Scene, perception, trial: in
         assert errors[f"pose_error_mm/{name}"] < POSITION_TOLERANCE_MM, (name, errors)
     assert errors["yaw_error_deg/cube"] < YAW_TOLERANCE_DEG
     assert found["cylinder"].quat == pytest.approx([1.0, 0.0, 0.0, 0.0])  # round: no heading
+
+
+def test_calibration_error_dominates_as_on_a_real_robot(scene: Scene) -> None:
+    """With the default errors (a run's calibration drawn from its seed) the error is the
+    calibration's few millimetres: not the pipeline's sub-millimetre, not absurd."""
+    means = []
+    for run in (1, 2):
+        p = get_perception("features", calibration_seed=run)
+        assert isinstance(p, features.FeaturePerception) and p.calibration_offset is not None
+        errors = []
+        for trial in (0, 7):
+            found = p.localize(scene, _at_trial(scene, trial))
+            errors += [v for k, v in pose_errors(scene, found).items() if "pose_error_mm" in k]
+        assert len(errors) == 4 and max(errors) < 12.0, errors
+        means.append(float(np.mean(errors)))
+    assert np.mean(means) > 0.7, means  # more than the exact camera's ~0.3 mm
 
 
 def test_tells_the_cube_from_the_cylinder(scene: Scene, perception) -> None:
@@ -148,7 +166,8 @@ def test_two_identical_labels_take_their_roles() -> None:
     )
     two = Scene(dataclasses.replace(task, objects=(*task.objects, twin)))
     prepare(two, trial_seed(SEED, 6))
-    found = get_perception("features").localize(two, stream(trial_seed(SEED, 6), PERCEPTION))
+    p = features.FeaturePerception(calibration=None)
+    found = p.localize(two, stream(trial_seed(SEED, 6), PERCEPTION))
     assert set(found) == {"cube", "cube_b", "cylinder"}
     for name in found:
         error = np.linalg.norm(found[name].pos - two.object_pose(name).pos) * 1000

@@ -39,7 +39,13 @@ import numpy as np
 from lfd_bench.geometry import Pose, yaw_quat
 from lfd_bench.perception.depth import assign_group_roles, planar_kabsch, render_depth
 from lfd_bench.sim.camera import camera_extrinsics, camera_intrinsics, render_rgb
-from lfd_bench.sim.camera_noise import IMAGE_NOISE, ImageNoise
+from lfd_bench.sim.camera_noise import (
+    CALIBRATION,
+    IMAGE_NOISE,
+    CalibrationError,
+    ImageNoise,
+    run_calibration_offset,
+)
 from lfd_bench.sim.depth_noise import KINECT_V1, DepthNoise
 from lfd_bench.sim.placement import demo_placement
 from lfd_bench.sim.scene import Scene
@@ -450,11 +456,16 @@ class FeaturePerception:
 
     ``depth_noise`` is the depth sensor's error model and ``image_noise`` the colour camera's
     (defaults: the repository's Kinect-class depth and its blurred, noisy colour image;
-    ``None``: exact). Objects whose body has no label cannot be found and are left out, as is
-    an object whose label is hidden, out of view, or whose match the depth contradicts
-    (``place_label``): not found, for the caller to handle, never a guess. Several objects with
-    one label (two identical cubes) are found as several instances of it and take the roles of
-    the demonstration objects they stand nearest (``assign_group_roles``). A round object (yaw
+    ``None``: exact). ``calibration`` is the error of the camera's pose in the robot's base
+    frame (the marker camera's model, :mod:`lfd_bench.sim.camera_noise`: 2 mm, 0.2 degrees
+    RMS), drawn once from ``calibration_seed`` for a run, else once per ``localize`` call; the
+    images are rendered from the true pose and read with the believed one.
+
+    Objects whose body has no label cannot be found and are left out, as is an object whose
+    label is hidden, out of view, or whose match the depth contradicts (``place_label``): not
+    found, for the caller to handle, never a guess. Several objects with one label (two
+    identical cubes) are found as several instances of it and take the roles of the
+    demonstration objects they stand nearest (``assign_group_roles``). A round object (yaw
     symmetry 0) comes back with yaw 0, its heading being no property of the object; any other
     keeps the heading its label gives. ``frames``: how many frames of the stream to look at
     before an object counts as not found (``localize``).
@@ -467,9 +478,15 @@ class FeaturePerception:
         depth_noise: DepthNoise | None = KINECT_V1,
         image_noise: ImageNoise | None = IMAGE_NOISE,
         frames: int = 3,
+        *,
+        calibration: CalibrationError | None = CALIBRATION,
+        calibration_seed: int | None = None,
     ) -> None:
         self.depth_noise = depth_noise
         self.frames = frames
+        self.calibration = calibration
+        self.calibration_offset = run_calibration_offset(calibration, calibration_seed)
+        """The run's error of the head camera's calibration (camera frame), if drawn per run."""
         self.image_noise = image_noise
         self.detector = make_detector()
         self._renderers: dict[int, tuple[mujoco.Renderer, mujoco.Renderer]] = {}
@@ -498,8 +515,11 @@ class FeaturePerception:
                 templates[obj.name] = labels[0]
         self._templates[key] = templates
 
-    def view(self, scene: Scene, rng: np.random.Generator) -> tuple[np.ndarray, RgbdView]:
-        """The camera's colour image (RGB) and registered RGB-D view, with the sensors' errors."""
+    def view(
+        self, scene: Scene, rng: np.random.Generator, calibration_offset: Pose | None = None
+    ) -> tuple[np.ndarray, RgbdView]:
+        """The camera's colour image (RGB) and registered RGB-D view, with the sensors' errors;
+        the view's extrinsics are the calibration's (true ones moved by ``calibration_offset``)."""
         self.prepare(scene)
         m, d, camera = scene.model, scene.data, scene.task.camera
         colour_r, depth_r = self._renderers[id(m)]
@@ -512,14 +532,20 @@ class FeaturePerception:
         if self.depth_noise is not None:
             depth = self.depth_noise.apply(depth, K_depth, rng)
         cam_R, cam_p = camera_extrinsics(m, d, camera)
+        if calibration_offset is not None:
+            cam_R, cam_p = CalibrationError.believed(cam_R, cam_p, calibration_offset)
         K_colour = camera_intrinsics(m, camera, cw, ch)
         return colour, RgbdView(K_colour, K_depth, cam_R, cam_p, np.asarray(depth, dtype=float))
 
     def _find(
-        self, scene: Scene, rng: np.random.Generator, counts: dict[str, int]
+        self,
+        scene: Scene,
+        rng: np.random.Generator,
+        counts: dict[str, int],
+        calibration_offset: Pose | None,
     ) -> dict[str, list[Pose]]:
         """One frame: label key -> body poses of the instances of it found (``counts`` each)."""
-        colour, view = self.view(scene, rng)
+        colour, view = self.view(scene, rng, calibration_offset)
         by_template = {t.key: t for t in self._templates[id(scene.model)].values()}
         placed: dict[int, PlacedLabel] = {}
 
@@ -555,6 +581,9 @@ class FeaturePerception:
         for name, template in self._templates[id(scene.model)].items():
             names_by_key.setdefault(template.key, []).append(name)
         poses_by_key: dict[str, list[Pose]] = {key: [] for key in names_by_key}
+        offset = self.calibration_offset
+        if offset is None and self.calibration is not None:  # one camera for all the frames
+            offset = self.calibration.draw(rng)
         for _ in range(self.frames):
             missing = {
                 key: len(names)
@@ -563,7 +592,7 @@ class FeaturePerception:
             }
             if not missing:
                 break
-            for key, poses in self._find(scene, rng, missing).items():
+            for key, poses in self._find(scene, rng, missing, offset).items():
                 if len(poses) > len(poses_by_key[key]):
                     poses_by_key[key] = poses
         found: dict[str, Pose] = {}

@@ -44,14 +44,17 @@ from lfd_bench.perception.depth import (
 )
 from lfd_bench.perception.features import FeaturePerception
 from lfd_bench.sim.camera import camera_extrinsics, camera_intrinsics, render_rgb
-from lfd_bench.sim.camera_noise import CALIBRATION, IMAGE_NOISE, CalibrationError, ImageNoise
+from lfd_bench.sim.camera_noise import (
+    CALIBRATION,
+    IMAGE_NOISE,
+    CalibrationError,
+    ImageNoise,
+    run_calibration_offset,
+)
 from lfd_bench.sim.depth_noise import KINECT_V1, DepthNoise
 from lfd_bench.sim.placement import demo_placement
 from lfd_bench.sim.scene import Scene
 from lfd_bench.tasks import PERCEPTION_MODES
-
-CALIBRATION_STREAM = 0xCA1
-"""Second entry of the seed of a run's calibration error: ``[calibration_seed, this]``."""
 
 IMAGE_SIZE = (1280, 960)
 """Camera resolution: a 3 cm marker ~1 m away spans ~30 px, enough for millimetre poses."""
@@ -116,11 +119,8 @@ class VisionPerception:
         self._renderers: dict[int, mujoco.Renderer] = {}
         self.image_noise = image_noise
         self.calibration = calibration
-        self.calibration_offset: Pose | None = None
+        self.calibration_offset = run_calibration_offset(calibration, calibration_seed)
         """The run's calibration error (camera frame), when drawn from ``calibration_seed``."""
-        if calibration is not None and calibration_seed is not None:
-            rng = np.random.default_rng([calibration_seed, CALIBRATION_STREAM])
-            self.calibration_offset = calibration.draw(rng)
 
     def prepare(self, scene: Scene) -> None:
         self._renderer(scene)
@@ -273,7 +273,7 @@ def get_perception(
 ) -> Perception:
     """A perception mode by name. ``sensor_noise=False`` gives exact images and calibration
     (for tests of the geometry); ``calibration_seed`` fixes the run's camera calibration error
-    (``VisionPerception``)."""
+    (``VisionPerception``, ``FeaturePerception``)."""
     if name == "vision":
         if not sensor_noise:
             return VisionPerception(None, None)
@@ -281,7 +281,9 @@ def get_perception(
     if name == "depth":
         return DepthPerception(KINECT_V1 if sensor_noise else None)
     if name == "features":
-        return FeaturePerception(*((KINECT_V1, IMAGE_NOISE) if sensor_noise else (None, None)))
+        if not sensor_noise:
+            return FeaturePerception(None, None, calibration=None)
+        return FeaturePerception(calibration_seed=calibration_seed)
     if name == "oracle":
         return OraclePerception(position_noise, yaw_noise)
     raise UnknownNameError("perception", name, list(PERCEPTION_MODES))

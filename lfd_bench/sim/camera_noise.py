@@ -88,6 +88,21 @@ class CalibrationError:
         return believed.rotation, believed.pos
 
 
+CALIBRATION_STREAM = 0xCA1
+"""Second entry of the seed of a run's calibration error: ``[calibration_seed, this]``."""
+
+
+def run_calibration_offset(
+    calibration: CalibrationError | None, calibration_seed: int | None
+) -> Pose | None:
+    """The run's calibration error, drawn from ``calibration_seed`` (the run's master seed), so
+    every trial of a run sees the world through the same miscalibrated camera; ``None`` when
+    there is no error model or no run seed (the caller then draws one per localisation)."""
+    if calibration is None or calibration_seed is None:
+        return None
+    return calibration.draw(np.random.default_rng([calibration_seed, CALIBRATION_STREAM]))
+
+
 IMAGE_NOISE = ImageNoise()
 """The default image error (frozen, so safe to share as a default argument)."""
 CALIBRATION = CalibrationError()
