@@ -13,6 +13,7 @@ from lfd_bench.perception.boxes import ObjectBox, box_separation, box_shell
 from lfd_bench.suites.oip.learner.program import Follow, Grasp, Program, ProgramStep
 from lfd_bench.suites.oip.learner.transfer import (
     CONTACT_APPROACH_M,
+    CONTACT_CLOSER_M,
     CONTACT_HAND_M,
     CONTACT_PRESS_M,
     Transfer,
@@ -173,12 +174,13 @@ def test_grasps_keep_off_where_the_other_box_and_its_hand_come_at_the_contact() 
     program, planned = _push_program(ends_in_contact=True)
     steady = Transfer._contact_partner_points(planned, program, 0, "box_steady")
     # The pushed box's place at the contact, in the steady box's frame: beyond its -y face, and
-    # grown sideways (x) by the room of the other hand's fingers, not into the steady box.
-    assert steady[:, 1].max() == pytest.approx(-0.03, abs=1e-9)
-    assert steady[:, 1].min() == pytest.approx(-0.03 - 0.05, abs=1e-9)
+    # grown sideways (x) by the room of the other hand's fingers and toward the steady box by
+    # how much closer the contact is pushed than demonstrated.
+    assert steady[:, 1].max() == pytest.approx(-0.03 + CONTACT_CLOSER_M, abs=1e-9)
+    assert steady[:, 1].min() == pytest.approx(-0.03 - 0.05 - CONTACT_CLOSER_M, abs=1e-9)
     assert steady[:, 0].max() == pytest.approx(0.035 + CONTACT_HAND_M, abs=1e-9)
     pushed = Transfer._contact_partner_points(planned, program, 1, "box_pushed")
-    assert pushed[:, 1].min() == pytest.approx(0.025, abs=1e-9)  # the steady box, ahead
+    assert pushed[:, 1].min() == pytest.approx(0.025 - CONTACT_CLOSER_M, abs=1e-9)  # ahead
     assert pushed[:, 0].max() == pytest.approx(0.03 + CONTACT_HAND_M, abs=1e-9)
     # Nothing to keep off once the follow is past, or when the boxes never touch.
     assert len(Transfer._contact_partner_points(planned, program, 2, "box_pushed")) == 0

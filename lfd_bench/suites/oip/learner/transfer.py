@@ -174,6 +174,10 @@ without shoving the steadied box out of its grip."""
 CONTACT_HAND_M = 0.03
 """How far beside a contact partner's box its hand's fingers may be (a finger 2 cm thick on the
 box's side, and some room): no grasp of the other object reaches there at the contact."""
+CONTACT_CLOSER_M = 0.012
+"""How much nearer than in the demonstration (where the tracker saw the boxes 4-6 mm apart) a
+contact partner's face may come once the contact is closed and pushed (``CONTACT_GUARD_REACH_M``
+past the perceived contact, less the press a guard stops at): no fingertip may reach there."""
 CONTACT_MAX_SHIFT_M = 0.03
 """A gap wider than this is no perception error to close: the follow is left as demonstrated."""
 
@@ -544,9 +548,11 @@ class Transfer:
         object comes to touch. Our addition to the grasp score of Huang, Fox & Cakmak (2017,
         §VI-B), which weighs only the object's present neighbours: a steadied box gripped with
         its fingertips past the face the pushed box comes to leaves them between the two boxes,
-        where the pushed box or the other hand's fingertips then meet them. The partner's box
+        where the pushed box or the other hand's fingertips then meet them (and a pushed box's
+        own fingertips past its leading face reach the steadied box first). The partner's box
         is grown sideways by ``CONTACT_HAND_M``, the room the other hand's fingers take on its
-        sides (the grasp score's fingers are open, and closed ones sit further in)."""
+        sides (the grasp score's fingers are open, and closed ones sit further in), and toward
+        the object by ``CONTACT_CLOSER_M``."""
         held: dict[str, Grasp] = {}
         out = [np.zeros((0, 3))]
         for k, step in enumerate(program.steps):
@@ -570,10 +576,13 @@ class Transfer:
                     }
                     partner = mover if obj == ref else ref
                     pose = at_contact[partner]
-                    # Grown across the contact, not along it (the axis facing obj) or upward.
+                    # Grown across the contact by the other hand's room, toward obj by how
+                    # much further than the demonstration saw it the contact is closed, and
+                    # not upward.
                     facing = pose.rotation.T @ (at_contact[obj].pos - pose.pos)
                     grow = np.full(3, 2 * CONTACT_HAND_M)
-                    grow[[2, int(np.argmax(np.abs(facing[:2])))]] = 0.0
+                    grow[int(np.argmax(np.abs(facing[:2])))] = 2 * CONTACT_CLOSER_M
+                    grow[2] = 0.0
                     shell = box_shell(self.boxes[partner].extent + grow, TABLE_GRID_M)
                     body = self.boxes[obj].body_pose(at_contact[obj])
                     world = shell @ pose.rotation.T + pose.pos
