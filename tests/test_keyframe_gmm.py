@@ -34,12 +34,11 @@ from lfd_bench.suites.keyframe.learner.keyframes import (
 )
 from lfd_bench.suites.keyframe.learner.matching import Template, match
 from lfd_bench.suites.keyframe.learner.preprocess import fill_gaps, preprocess, remove_outliers
+from lfd_bench.suites.keyframe.paper_tables import TABLE_2
 
 # Cui et al. (2024) Table 2: left-arm circle demonstration.
-A = np.array([556.348, -550.542, -99.134])
-B = np.array([306.235, -601.328, 105.782])
-C = np.array([556.623, -550.246, -101.667])
-A_POSE, C_POSE = (1.282, 0.967, 134.922), (0.235, 1.115, 132.671)
+A, B, C = (np.array(p.position_mm) for p in TABLE_2.points)
+A_POSE, C_POSE = TABLE_2.points[0].euler_zyx_deg, TABLE_2.points[2].euler_zyx_deg
 
 
 def arc(n: int, radius: float = 200.0) -> np.ndarray:
