@@ -203,3 +203,28 @@ def test_reading_a_skill_back_checks_the_runs_library() -> None:
     with pytest.raises(InvalidLibraryFileError, match=r"missing \['keyframe flag'\]"):
         get_learner("gmm-primitives").skill_from_dict({}, get_task("keyframe/draw-circle-v1"),
                                                       library=other)  # fmt: skip
+
+
+PAPER_POINTS_MATCHED = {
+    "ABC": "operation/Euler angle",
+    "A": "small operation/arc",
+    "B": "outcome/arc",
+    "C": "large operation/arc",
+    "D": "outcome/arc",
+    "E": "outcome/arc",
+    "F": "large operation/arc",
+    "G": "large operation/straight line",
+    "H": "outcome/arc",
+    "I": "small operation/straight line",
+    "J": "pull back/arc",
+}
+"""What the library makes of the paper's own S, M, E triples (Tables 2 and 5), as the README's
+keyframe section reports them beside the paper's labels: 5 of Table 5's 10 as the paper names
+them (A, B, C, F, G); the circle as one triple (|SE| 2.6 mm) is nearest the twist."""
+
+
+def test_the_papers_own_points_match_as_the_readme_reports() -> None:
+    from lfd_bench.suites.keyframe.paper_tables import match_paper_segments
+
+    rows = match_paper_segments(library())
+    assert {r.segment.name: r.matched for r in rows} == PAPER_POINTS_MATCHED
