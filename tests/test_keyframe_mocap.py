@@ -29,7 +29,7 @@ from lfd_bench.suites.keyframe.script import load_mocap_script
 
 ROOT = Path(__file__).resolve().parents[1]
 CIRCLE = ROOT / "scripted_demos/keyframe/draw-circle-v1.toml"
-PICKING = ROOT / "scripted_demos/keyframe/item-picking-v1.toml"
+PICKING = ROOT / "scripted_demos/keyframe/pick-items-v1.toml"
 
 
 @pytest.fixture(scope="module")
@@ -222,7 +222,7 @@ def test_registered_demonstrator_counts_and_records_by_seed(circle):
     assert person.count(task) == load_mocap_script(CIRCLE).demonstrations == 5
     # the shipped script (a checkout's, or the wheel's copy under lfd_bench/_data)
     assert script_path(task.script_id).read_bytes() == CIRCLE.read_bytes()
-    person.check_script(SimpleNamespace(script_id="keyframe/item-picking-v1"))
+    person.check_script(SimpleNamespace(script_id="keyframe/pick-items-v1"))
     # the pipeline hands record() demonstration k's seed (demo_seed); it is the person's
     demo = person.record(SimpleNamespace(task=task), 0)
     np.testing.assert_array_equal(demo.stream("ee/left").x, circle.stream("ee/left").x)

@@ -25,7 +25,7 @@ from lfd_bench.suites import load  # noqa: E402
 from lfd_bench.suites.keyframe.predicates import tracked_trajectory  # noqa: E402
 from lfd_bench.suites.keyframe.robot import paper_pose  # noqa: E402
 
-PICKING = "keyframe/item-picking-v1"
+PICKING = "keyframe/pick-items-v1"
 D3 = ((134.695, -410.274, -360.329), (0.008, -45.414, 89.762))
 BLOCKS = ("cube", "cylinder")
 

@@ -35,7 +35,7 @@ from lfd_bench.tasks import get_task  # noqa: E402
 
 SEED = 777
 CIRCLE = "keyframe/draw-circle-v1"
-PICKING = "keyframe/item-picking-v1"
+PICKING = "keyframe/pick-items-v1"
 LEARNER = "gmm-primitives"
 
 
