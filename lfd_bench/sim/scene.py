@@ -329,6 +329,9 @@ class Scene:
         self.sample_times: list[float] = []
         self.tilt_samples: dict[str, list[float]] = {n: [] for n in self.rigid_names}
         """Each object's tilt from upright (deg) at every trace sample."""
+        self.object_samples: dict[str, list[np.ndarray]] = {n: [] for n in self.rigid_names}
+        """Each object's position at every trace sample: for predicates that judge how objects
+        moved (dropped, carried at the same time as another), not only where they ended."""
         self.visited: dict[tuple[str, str], list[float]] = {}
         """(object, container) -> times at which the object's origin was inside the container's
         ``inside`` site (a tool in a pan, a ball in a bowl)."""
@@ -350,6 +353,7 @@ class Scene:
             self.peak_height[name] = max(self.peak_height.get(name, -np.inf), float(pose.pos[2]))
             z = pose.rotation[2, 2]
             self.tilt_samples[name].append(float(np.degrees(np.arccos(np.clip(z, -1.0, 1.0)))))
+            self.object_samples[name].append(pose.pos.copy())
             for container, site in self.container_sites.items():
                 if container != name and point_in_site(m, d, site, pose.pos):
                     self.visited.setdefault((name, container), []).append(t)

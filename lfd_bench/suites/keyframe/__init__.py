@@ -29,6 +29,7 @@ SUITE = Suite(
     modules=(
         "lfd_bench.suites.keyframe.robot",
         "lfd_bench.suites.keyframe.predicates",
+        "lfd_bench.suites.keyframe.sorting",
         "lfd_bench.suites.keyframe.demonstrator",
         "lfd_bench.suites.keyframe.learner.learner",
     ),

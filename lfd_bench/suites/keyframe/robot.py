@@ -24,6 +24,8 @@ turns a tabulated row into the pinch target the IK solves for.
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
 from lfd_bench.geometry import Pose
@@ -115,3 +117,19 @@ DUAL_ARM_HUMANOID = register_robot(
         ),
     )
 )
+
+
+SORTING_ROBOT_NAME = "dual-arm-humanoid-sorting"
+GRASP_READY_LEFT = (0.266, 0.504, 1.609, 2.011, 1.376, 2.466)
+"""The left arm as a gripping hand, the mirror image of the right's B1 pose (Table 5): the same
+joint angles (the arms' joint axes are mirrored in the model) with the wrist turned half a turn,
+which a parallel gripper does not notice; the exact mirror is past the wrist roll's limit."""
+SORTING_HOME = (*GRASP_READY_LEFT, *HOME[6:])
+
+DUAL_ARM_HUMANOID_SORTING = register_robot(
+    replace(DUAL_ARM_HUMANOID, name=SORTING_ROBOT_NAME, home=SORTING_HOME)
+)
+"""The same robot and model for the desktop-sorting task (Cui et al. 2024, §4.4), where both
+hands grasp: it starts with both grippers ready above the desk. The picking task's home holds
+the left hand palm-up as the container, and from there the left arm's IK cannot reach a
+downward grasp (the wrist must turn by about 4 rad), so the variant changes only ``home``."""
