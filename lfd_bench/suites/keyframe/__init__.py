@@ -10,7 +10,9 @@ onto the left hand's container (§5.2, Tables 5-9).
 Modules: :mod:`.robot` (the robot, the paper's frames and poses), :mod:`.person`, :mod:`.mocap`,
 :mod:`.script` and :mod:`.demonstrator` (the motion-captured person), :mod:`.predicates` (the
 paper's success judgements and its error measures, eq. 11-12) and :mod:`.learner` (the
-``gmm-primitives`` learner: preprocessing, keyframes, GMM/GMR, matching, planning).
+``gmm-primitives`` learner: preprocessing, keyframes, GMM/GMR, matching, planning; and the
+``segment-replay`` baseline, :mod:`.learner.replay`). :mod:`.sorting` judges the desktop-sorting
+example of §4.4.
 """
 
 from lfd_bench.suites import MetricColumn, Suite
@@ -18,13 +20,14 @@ from lfd_bench.suites import MetricColumn, Suite
 SUITE = Suite(
     name="keyframe",
     title="Keyframe action primitives on a humanoid dual-arm robot (Cui et al. 2024)",
-    learners=("gmm-primitives",),
+    learners=("gmm-primitives", "segment-replay"),
     paper_seed=20240301,
     columns=(
         MetricColumn("grasps", "Grasps", "grasps", ".0f"),
         MetricColumn("placements", "Placed", "placements", ".0f"),
         MetricColumn("position_error_mm", "ΔP", "position_error_mm", ".3f", "mm"),
         MetricColumn("pose_error_deg", "ΔO", "pose_error_deg", ".3f", "deg"),
+        MetricColumn("execution_time_s", "Execution", None, ".1f", "s"),
     ),
     modules=(
         "lfd_bench.suites.keyframe.robot",
@@ -32,6 +35,7 @@ SUITE = Suite(
         "lfd_bench.suites.keyframe.sorting",
         "lfd_bench.suites.keyframe.demonstrator",
         "lfd_bench.suites.keyframe.learner.learner",
+        "lfd_bench.suites.keyframe.learner.replay",
     ),
     summed_metrics=("grasps", "placements"),
 )
