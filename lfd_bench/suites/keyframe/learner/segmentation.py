@@ -33,6 +33,18 @@ JAW_OPEN_ABOVE_M = 0.080
 MAX_GAP_S = 0.5
 """Gaps up to this long are interpolated: the hand moves < 0.15 m in that time at the
 demonstrations' speed, along a smooth path PCHIP follows."""
+MIN_SEGMENT_S = 0.1
+"""A segment shorter than a keyframe gesture's shortest closed time
+(:data:`.keyframes.KEYFRAME_MIN_DURATION_S`) is no action between two gestures: the recording
+starts or ends inside one. Nothing can be fitted to it, so it is refused."""
+UNMARKED_MOTION_M = 0.01
+"""A hand that travels further than this (the learner's hold threshold) without a single
+keyframe was demonstrated without the markers §4.4 cuts by: refused, not learned as one stroke."""
+SIGNAL_MARKERS = ("wrist_radial", "wrist_ulnar", "hand_back", "thumb_tip", "index_tip",
+                  "middle_tip")
+"""The markers of a hand that its pose (:data:`..person.HAND_RIG`) and finger signals come from."""
+WIDTHS = {"ee": (7,), "finger_angle": (), "jaw": ()}
+"""Per-sample shape of each stream the learner reads: a pose (position, w-x-y-z), two scalars."""
 
 
 @dataclass(frozen=True)
@@ -71,11 +83,43 @@ def arm_recording(demo: Demonstration, arm: str) -> ArmRecording:
             f"demonstration of {demo.task} has no motion-capture streams for the {arm} hand "
             f"({exc}); gmm-primitives learns from the mocap-human demonstrator"
         ) from None
+    where = f"demonstration of {demo.task} (seed {demo.seed}), {arm} hand"
+    never = set(demo.meta.get("never_measured", []))
+    for site in SIGNAL_MARKERS:
+        name = f"marker/{arm}_{site}"
+        if name not in demo.streams and name not in never:
+            raise InvalidDemoFileError(
+                f"{where}: marker stream {name} missing (and not listed as never measured): "
+                "the hand's pose and finger signals are derived from it"
+            )
+    for name, stream in (("ee", ee), ("finger_angle", angle), ("jaw", jaw)):
+        if stream.shape[1:] != WIDTHS[name]:
+            want = "x".join(map(str, WIDTHS[name])) or "one number"
+            got = "x".join(map(str, stream.shape[1:])) or "one number"
+            raise InvalidDemoFileError(
+                f"{where}: stream {name}/{arm} has {got} columns per sample, expected {want}"
+            )
     pos = _clean(ee[:, :3], fs, f"ee/{arm}")
     quat = _clean(ee[:, 3:], fs, f"ee/{arm}")
     quat /= np.linalg.norm(quat, axis=1, keepdims=True)
     n = len(pos)
     middles = [int(round((k.start + k.stop - 1) / 2)) for k in detect_keyframes(angle, fs)]
+    if not middles and _extent(pos) > UNMARKED_MOTION_M:
+        raise InvalidDemoFileError(
+            f"{where}: no keyframe gesture, but the hand moves {_extent(pos) * 1000:.0f} mm; "
+            "the task is cut into actions at keyframes (middle finger closed and opened again)"
+        )
     cuts = sorted({0, n - 1, *middles})
+    for a, b in zip(cuts[:-1], cuts[1:], strict=True):
+        if (b - a) / fs < MIN_SEGMENT_S:
+            raise InvalidDemoFileError(
+                f"{where}: segment at {a / fs:.2f}-{b / fs:.2f} s is too short to fit "
+                f"(under {MIN_SEGMENT_S} s; the recording starts or ends inside a keyframe)"
+            )
     events = detect_jaw_events(jaw, fs, close_below=JAW_CLOSE_BELOW_M, open_above=JAW_OPEN_ABOVE_M)
     return ArmRecording(pos, quat, cuts, [(e.index, e.kind) for e in events])
+
+
+def _extent(pos: np.ndarray) -> float:
+    """Largest distance (m) of a stream's positions from its first."""
+    return float(np.max(np.linalg.norm(pos - pos[0], axis=1)))
