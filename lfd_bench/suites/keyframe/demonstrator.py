@@ -264,8 +264,16 @@ class Capture:
     jaw_m: dict[str, np.ndarray]
 
 
-def capture(perf: Performance, calibration: mocap.Calibration, rng: np.random.Generator) -> Capture:
-    """Record a performance: pose the body, cast the rays, measure, derive the hand signals."""
+def capture(
+    perf: Performance,
+    calibration: mocap.Calibration,
+    rng: np.random.Generator,
+    noise_m: float = mocap.MARKER_NOISE_M,
+    extra_gaps: float = 0.0,
+) -> Capture:
+    """Record a performance: pose the body, cast the rays, measure, derive the hand signals.
+    ``noise_m`` and ``extra_gaps`` (:func:`.mocap.drop_bursts`) degrade the capture for
+    robustness studies; the defaults are the system's own."""
     n = len(perf.t)
     truth: dict[str, np.ndarray] = {}
     normals: dict[str, np.ndarray] = {}
@@ -279,7 +287,8 @@ def capture(perf: Performance, calibration: mocap.Calibration, rng: np.random.Ge
         occluders.append(Capsule(name, p, p, OBJECT_OCCLUSION * perf.object_size[name]))
     truth = {m: truth[m] for m in MARKERS}
     seen = mocap.cameras_seeing(truth, occluders, normals=normals)
-    measured = mocap.measure(truth, seen, calibration, rng)
+    seen = mocap.drop_bursts(seen, extra_gaps, rng)
+    measured = mocap.measure(truth, seen, calibration, rng, noise_m)
     ee, angle, jaw = {}, {}, {}
     for arm in ARMS:
         p, r = mocap.fit_hand(arm, {k: measured[f"{arm}_{k}"] for k in mocap.HAND_RIG})
@@ -330,12 +339,19 @@ def _streams(perf: Performance, cap: Capture) -> tuple[dict[str, Stream], list[s
     return streams, never
 
 
-def record(script: MocapScript, seed: int) -> Demonstration:
-    """Perform a script with the person drawn from ``seed`` and record it."""
+def record(
+    script: MocapScript,
+    seed: int,
+    noise_m: float = mocap.MARKER_NOISE_M,
+    extra_gaps: float = 0.0,
+) -> Demonstration:
+    """Perform a script with the person drawn from ``seed`` and record it (``noise_m`` and
+    ``extra_gaps``: see :func:`capture`; the same seed, the same person at any noise)."""
     rng = np.random.default_rng(seed)
     perf = perform(script, rng)
     calibration = mocap.draw_calibration(np.random.default_rng([seed, CALIBRATION_STREAM]))
-    cap = capture(perf, calibration, np.random.default_rng([seed, SENSOR_STREAM]))
+    sensor = np.random.default_rng([seed, SENSOR_STREAM])
+    cap = capture(perf, calibration, sensor, noise_m, extra_gaps)
     streams, never = _streams(perf, cap)
     meta: dict[str, Any] = {
         "frames": len(perf.t),

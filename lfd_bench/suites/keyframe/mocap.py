@@ -235,6 +235,28 @@ def measure(
     return out
 
 
+def drop_bursts(
+    counts: dict[str, np.ndarray], fraction: float, rng: np.random.Generator,
+    burst_s: tuple[float, float] = (0.05, 0.5),
+) -> dict[str, np.ndarray]:  # fmt: skip
+    """Extra occlusions for robustness studies: each marker loses about ``fraction`` of its
+    frames in bursts of ``burst_s`` seconds (a sleeve, a turned hand, a passer-by), on top of
+    the ray-cast gaps. ``fraction`` 0 returns the counts unchanged."""
+    if fraction <= 0.0:
+        return counts
+    out = {}
+    for name, c in counts.items():
+        c = c.copy()
+        n = len(c)
+        mean_burst = float(np.mean(burst_s)) * FRAME_HZ
+        for _ in range(int(np.ceil(fraction * n / mean_burst))):
+            length = int(rng.uniform(*burst_s) * FRAME_HZ)
+            start = int(rng.integers(0, max(1, n - length)))
+            c[start : start + length] = 0
+        out[name] = c
+    return out
+
+
 # -- what the markers give ----------------------------------------------------------------
 
 
