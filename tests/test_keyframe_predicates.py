@@ -144,3 +144,35 @@ def test_circle_tracking_error_over_threshold_fails() -> None:
 def test_circle_without_a_plan_fails() -> None:
     ok, why, _ = tracked_trajectory(_tracking_scene(0.0, with_reference=False), "left", 5.0)
     assert not ok and why == "no planned trajectory to compare with"
+
+
+def _joint_space_scene(offset_m: float, moves: int = 2) -> Scene:
+    """The tracking scene with its reference filed as ``moves`` joint-space moves per arm."""
+    from lfd_bench.suites.keyframe.learner.jointspace import JOINT_SPACE_KEY
+
+    scene = _tracking_scene(offset_m)
+    t, poses = scene.tcp_reference.pop(0)
+    half = len(t) // 2
+    spans = [(t[:half], poses[:half]), (t[half:], poses[half:])][:moves]
+    for k, (tk, pk) in enumerate(spans):
+        for arm in (0, 1):
+            scene.tcp_reference[JOINT_SPACE_KEY + 2 * k + arm] = (tk, pk)
+    return scene
+
+
+def test_joint_space_tracking_averages_both_arms_and_moves() -> None:
+    from lfd_bench.suites.keyframe.predicates import tracked_joint_space
+
+    ok, why, metrics = tracked_joint_space(_joint_space_scene(0.0015), 2.0)
+    assert ok, why
+    assert metrics["position_error_mm"] == pytest.approx(0.5, abs=1e-6)
+    assert metrics["joint_space_moves"] == 2.0
+
+
+def test_joint_space_tracking_fails_over_threshold_or_without_moves() -> None:
+    from lfd_bench.suites.keyframe.predicates import tracked_joint_space
+
+    ok, why, _ = tracked_joint_space(_joint_space_scene(0.009), 2.0)
+    assert not ok and why.startswith("position error 3.00 mm"), why
+    ok, why, _ = tracked_joint_space(_joint_space_scene(0.0, moves=0), 2.0)
+    assert not ok and why == "no joint-space move to compare with"

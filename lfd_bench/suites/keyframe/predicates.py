@@ -10,6 +10,9 @@ Circle drawing (§5.1, eq. 11-12): the paper judges the circle by the comprehens
 pose errors between the planned and the executed end-effector trajectories;
 :func:`tracked_trajectory` computes both from the scene's TCP samples and the plan's reference
 (``Scene.tcp_reference``) and succeeds when the position error stays under a threshold.
+
+Joint-space motion (§5, first paragraph: 0.364 mm, 0.218 deg): :func:`tracked_joint_space`
+computes the same errors on the plan's get-ready and back-to-origin moves.
 """
 
 from __future__ import annotations
@@ -20,6 +23,7 @@ from scipy.spatial.transform import Rotation, Slerp
 from lfd_bench.evaluation.success import Outcome, predicate, speed, tilt_deg
 from lfd_bench.sim.scene import Scene
 from lfd_bench.suites.keyframe.learner.errors import euler_zyx_deg, pose_error, position_error
+from lfd_bench.suites.keyframe.learner.jointspace import JOINT_SPACE_KEY
 
 TRAY_HALF = (0.056, 0.061)
 """Inner half-extents (m) of the left palm tray inside its rims, in the ``tray_centre`` site's
@@ -117,12 +121,14 @@ def picked_onto_tray(
     return why is None, why, metrics
 
 
-def tracking_errors(scene: Scene, arm: int) -> tuple[float, float, int]:
+def tracking_errors(scene: Scene, arm: int, key: int | None = None) -> tuple[float, float, int]:
     """Eq. 11-12 (mm, deg) between the plan's TCP reference and the TCP at each trace sample
-    inside the reference's time span; and how many samples were compared."""
-    if arm not in scene.tcp_reference or not scene.tcp_samples:
+    inside the reference's time span; and how many samples were compared. ``key``: which
+    reference of ``scene.tcp_reference`` (default the arm's Cartesian one, key ``arm``)."""
+    key = arm if key is None else key
+    if key not in scene.tcp_reference or not scene.tcp_samples:
         return float("nan"), float("nan"), 0
-    t_ref, ref = scene.tcp_reference[arm]
+    t_ref, ref = scene.tcp_reference[key]
     t = np.asarray(scene.sample_times)
     actual = np.asarray(scene.tcp_samples)[:, arm]
     keep = (t >= t_ref[0]) & (t <= t_ref[-1])
@@ -147,4 +153,26 @@ def tracked_trajectory(scene: Scene, arm: str, max_position_error_mm: float) -> 
         return False, "no planned trajectory to compare with", metrics
     if not dp <= max_position_error_mm:
         return False, f"position error {dp:.1f} mm over {max_position_error_mm} mm", metrics
+    return True, None, metrics
+
+
+@predicate
+def tracked_joint_space(scene: Scene, max_position_error_mm: float) -> Outcome:
+    """The plan's joint-space moves (get ready, back to origin: :mod:`.learner.jointspace`)
+    were followed with the comprehensive position error (eq. 11), averaged over both arms and
+    every move's samples as §5 averages "at all planned points", under
+    ``max_position_error_mm``; the pose error (eq. 12) is reported beside it."""
+    n_arms = len(scene.robot.arms)
+    runs = [tracking_errors(scene, (k - JOINT_SPACE_KEY) % n_arms, k)
+            for k in sorted(scene.tcp_reference) if k >= JOINT_SPACE_KEY]  # fmt: skip
+    runs = [r for r in runs if r[2] > 0]
+    n = sum(r[2] for r in runs)
+    if n == 0:
+        return False, "no joint-space move to compare with", {"tracked_samples": 0.0}
+    dp = float(sum(r[0] * r[2] for r in runs) / n)
+    do = float(sum(r[1] * r[2] for r in runs) / n)
+    metrics = {"position_error_mm": dp, "pose_error_deg": do, "tracked_samples": float(n),
+               "joint_space_moves": float(len(runs) // n_arms)}  # fmt: skip
+    if not dp <= max_position_error_mm:
+        return False, f"position error {dp:.2f} mm over {max_position_error_mm} mm", metrics
     return True, None, metrics

@@ -41,6 +41,7 @@ from lfd_bench.sim.placement import demo_placement
 from lfd_bench.suites.keyframe.learner.features import classify
 from lfd_bench.suites.keyframe.learner.gmm import fit_primitive
 from lfd_bench.suites.keyframe.learner.gmr import generalised_trajectory
+from lfd_bench.suites.keyframe.learner.jointspace import joint_move, joint_space_reference
 from lfd_bench.suites.keyframe.learner.matching import Template, match
 from lfd_bench.suites.keyframe.learner.segmentation import ARMS, ArmRecording, arm_recording
 from lfd_bench.suites.keyframe.learner.skill import JawCommand, Primitive
@@ -383,7 +384,8 @@ def plan_skill(
 ) -> Plan:
     """Get ready (a joint-space move to the first S of each arm, Table 1's "get ready"), then
     the skill's clock in windows between jaw commands, each window's Cartesian targets solved by
-    IK at the PVT points and cubically interpolated between them."""
+    IK at the PVT points and cubically interpolated between them, then back to origin (joint
+    space, to the start configuration; :mod:`.jointspace`)."""
     robot = ctx.robot
     slices = {a: robot.arm_slice(a) for a in ARMS}
     iks = {a: ctx.ik(a) for a in ARMS}
@@ -402,15 +404,9 @@ def plan_skill(
 
     # Get ready: joint space, minimum jerk, paced by the robot's joint speed limit.
     q_ready = solve(t_begin, q)
-    span = float(np.max(np.abs(q_ready - q)))
-    clock = 0.0
-    if span > 1e-4:
-        duration = max(1.0, 1.875 * span / robot.max_joint_velocity)
-        tt = np.arange(0.0, duration + 1e-9, DENSE_S)
-        tt[-1] = duration
-        s = np.asarray(minimum_jerk(tt / duration))
-        segments.append(ArmSegment("get ready", tt, q + s[:, None] * (q_ready - q)))
-        clock = duration
+    ready = joint_move("get ready", q, q_ready, robot.max_joint_velocity)
+    clock = 0.0 if ready is None else ready.duration
+    segments += [ready] if ready is not None else []
     q = q_ready
     events = sorted((j for j in skill.jaw if t_begin < j.t < t_end), key=lambda j: j.t)
     edges = [t_begin, *[j.t for j in events], t_end]
@@ -449,7 +445,12 @@ def plan_skill(
                 seg, q = _withdraw(chains[j.arm], j, q, slices[j.arm], iks[j.arm])
                 segments.append(seg)
                 clock += seg.duration
+    # Back to origin (Table 1): joint space, to where the arms started.
+    home = joint_move("back to origin", q, np.asarray(ctx.q_start, dtype=float),
+                      robot.max_joint_velocity)  # fmt: skip
+    segments += [home] if home is not None else []
     ref = {i: (np.array(ts), np.array(ps)) for i, (ts, ps) in reference.items() if ts}
+    ref.update(joint_space_reference(segments, ctx))
     info = {"pvt_points": float(n_pvt), "idle_skipped_s": float(t_end - t_begin - plan_t[-1])}
     return Plan(tuple(segments), info=info, tcp_reference=ref)
 

@@ -40,9 +40,15 @@ starts or ends inside one. Nothing can be fitted to it, so it is refused."""
 UNMARKED_MOTION_M = 0.01
 """A hand that travels further than this (the learner's hold threshold) without a single
 keyframe was demonstrated without the markers §4.4 cuts by: refused, not learned as one stroke."""
-SIGNAL_MARKERS = ("wrist_radial", "wrist_ulnar", "hand_back", "thumb_tip", "index_tip",
-                  "middle_tip")
-"""The markers of a hand that its pose (:data:`..person.HAND_RIG`) and finger signals come from."""
+SIGNAL_MARKERS = (
+    "wrist_radial",
+    "wrist_ulnar",
+    "hand_back",
+    "thumb_tip",
+    "index_tip",
+    "middle_tip",
+)
+"""A hand's markers that its pose (:data:`..person.HAND_RIG`) and finger signals come from."""
 WIDTHS = {"ee": (7,), "finger_angle": (), "jaw": ()}
 """Per-sample shape of each stream the learner reads: a pose (position, w-x-y-z), two scalars."""
 

@@ -1,9 +1,10 @@
-"""The ``segment-replay`` baseline and the desktop-sorting task end to end.
+"""The ``segment-replay`` baseline, the desktop-sorting and the joint-space tasks end to end.
 
 segment-replay keeps one demonstration's filtered segments (no GMM, no library): its circle must
 follow that demonstration's own recorded path, not a fitted arc, its skill must round-trip
 through JSON, and its grasp points must still follow the perceived objects. The sorting task
-(Cui et al. 2024, §4.4) must succeed with the paper's learner for a seed of our own.
+(Cui et al. 2024, §4.4) must succeed with both learners for a seed of our own, and the joint-space
+motion task (§5) must track its get-ready and back-to-origin moves.
 """
 
 from __future__ import annotations
@@ -94,3 +95,15 @@ def test_sorting_succeeds(learner: str) -> None:
     result, _ = run_trial(spec)
     assert result.success, result.failure
     assert result.metrics["placements"] == 4 and result.metrics["together_s"] > 0.5
+
+
+def test_joint_space_motion_is_tracked() -> None:
+    """Get ready and back to origin (Table 1) both run, in joint space, within the task's 2 mm
+    (§5: 0.364 mm); the arms end where they started."""
+    task_id = "keyframe/joint-space-motion-v1"
+    s = skill(task_id, "gmm-primitives")
+    spec = TrialSpec(task_id, "gmm-primitives", s.to_dict(), 0, trial_seed(SEED, 0), "oracle")
+    result, _ = run_trial(spec)
+    assert result.success, result.failure
+    assert result.metrics["joint_space_moves"] == 2.0
+    assert result.metrics["position_error_mm"] < 2.0
