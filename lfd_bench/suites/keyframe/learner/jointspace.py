@@ -29,13 +29,13 @@ JOINT_SPACE_KEY = 100
 """``Plan.tcp_reference`` key of the first joint-space move's left arm; move k, arm i is at
 ``JOINT_SPACE_KEY + 2 k + i``."""
 NAMES = ("get ready", "back to origin")
-
-
-def joint_move(name: str, q0: np.ndarray, q1: np.ndarray, max_speed: float) -> ArmSegment | None:
+def joint_move(
+    name: str, q0: np.ndarray, q1: np.ndarray, max_speed: float, min_span: float = 1e-4
+) -> ArmSegment | None:
     """A minimum-jerk move from ``q0`` to ``q1`` paced by the joint speed limit (at least
-    :data:`MIN_DURATION_S`), or None when the arms are already there."""
+    :data:`MIN_DURATION_S`), or None when no joint is further than ``min_span`` (rad) away."""
     span = float(np.max(np.abs(q1 - q0)))
-    if span <= 1e-4:
+    if span <= min_span:
         return None
     duration = max(MIN_DURATION_S, PEAK_FACTOR * span / max_speed)
     tt = np.arange(0.0, duration + 1e-9, DENSE_S)

@@ -385,7 +385,8 @@ def plan_skill(
     """Get ready (a joint-space move to the first S of each arm, Table 1's "get ready"), then
     the skill's clock in windows between jaw commands, each window's Cartesian targets solved by
     IK at the PVT points and cubically interpolated between them, then back to origin (joint
-    space, to the start configuration; :mod:`.jointspace`)."""
+    space, to the start configuration; :mod:`.jointspace`) unless objects were handed onto a
+    container."""
     robot = ctx.robot
     slices = {a: robot.arm_slice(a) for a in ARMS}
     iks = {a: ctx.ik(a) for a in ARMS}
@@ -445,10 +446,12 @@ def plan_skill(
                 seg, q = _withdraw(chains[j.arm], j, q, slices[j.arm], iks[j.arm])
                 segments.append(seg)
                 clock += seg.duration
-    # Back to origin (Table 1): joint space, to where the arms started.
-    home = joint_move("back to origin", q, np.asarray(ctx.q_start, dtype=float),
-                      robot.max_joint_velocity)  # fmt: skip
-    segments += [home] if home is not None else []
+    # Back to origin (Table 1): joint space, to where the arms started; not with objects handed
+    # onto a container, which would carry them off (Table 7's 14 steps end at the end pose).
+    if not skill.meeting_times():
+        home = joint_move("back to origin", q, np.asarray(ctx.q_start, dtype=float),
+                          robot.max_joint_velocity)  # fmt: skip
+        segments += [home] if home is not None else []
     ref = {i: (np.array(ts), np.array(ps)) for i, (ts, ps) in reference.items() if ts}
     ref.update(joint_space_reference(segments, ctx))
     info = {"pvt_points": float(n_pvt), "idle_skipped_s": float(t_end - t_begin - plan_t[-1])}
