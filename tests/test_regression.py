@@ -1,8 +1,8 @@
 """The committed baselines still hold: ``lfd-bench check`` on the frozen paper split.
 
 This is the CI regression gate: it reruns every suite's paper split (60 kinesthetic trials,
-about a minute on two cores; 8 filmed demonstrations and 40 oip trials, about 4 minutes; 10
-motion-capture demonstrations and 21 keyframe trials, one to two minutes) and
+about a minute on two cores; 8 filmed demonstrations and 40 oip trials, about 4 minutes; 20
+motion-capture demonstrations and 54 keyframe trials, about five minutes) and
 compares it trial by trial with ``benchmarks/baselines/``: a significant change either way
 (exact McNemar test, 5 %) fails, and so does a trial that no longer runs.
 """

@@ -4,8 +4,10 @@ Cui, Kou, Chen, Bao, Qian, Xie and Tang (2024), "Research on LFD System of Human
 Robot": a person's demonstration, recorded by motion capture and cut at hand-placed keyframes
 into start / mid / end triples, is matched against a library of action primitives (Table 1,
 GMM/GMR) and replayed by a symmetric humanoid dual-arm robot as Cartesian arcs and lines: a
-circle drawn in space (§5.1, Tables 2-4) and two blocks picked from a desk by the right gripper
-onto the left hand's container (§5.2, Tables 5-9).
+circle drawn in space (§5.1, Tables 2-4), two blocks picked from a desk by the right gripper
+onto the left hand's container (§5.2, Tables 5-9), four blocks sorted to two desk corners by both
+grippers, the last two at once (§4.4), and the joint-space motion test (§5, get ready and back to
+origin).
 
 Modules: :mod:`.robot` (the robot, the paper's frames and poses), :mod:`.person`, :mod:`.mocap`,
 :mod:`.script` and :mod:`.demonstrator` (the motion-captured person), :mod:`.predicates` (the
