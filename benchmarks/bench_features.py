@@ -19,7 +19,7 @@ from lfd_bench.perception.localize import pose_errors
 from lfd_bench.sim.scene import scene_for
 from lfd_bench.suites import get_suite
 
-TASK = "keyframe/item-picking-v1"
+TASK = "keyframe/pick-items-v1"
 
 
 def test_features_localisation(benchmark) -> None:

@@ -30,7 +30,7 @@ from lfd_bench.perception.localize import get_perception, pose_errors  # noqa: E
 from lfd_bench.sim.scene import Scene, scene_for  # noqa: E402
 from lfd_bench.tasks import get_task  # noqa: E402
 
-TASK = "keyframe/item-picking-v1"
+TASK = "keyframe/pick-items-v1"
 SEED = 20240301  # the keyframe suite's paper seed
 POSITION_TOLERANCE_MM = 3.0
 YAW_TOLERANCE_DEG = 6.0
