@@ -455,10 +455,11 @@ class Transfer:
             self.report.straight_moves += 1
             return np.vstack([state.q, q_goal])
         low, high = checker.joint_limits()
-        # Continuous joints (forearm and wrist roll) have no limits: sample within a turn of
-        # both ends.
-        low = np.where(np.isfinite(low), low, np.minimum(state.q, q_goal) - np.pi)
-        high = np.where(np.isfinite(high), high, np.maximum(state.q, q_goal) + np.pi)
+        # Rolling joints (forearm and wrist roll: ±2 turns, or endless) are sampled within a
+        # turn of both ends; over their whole range the tree would be four times sparser.
+        rolls = (high - low) > 2 * np.pi
+        low = np.where(rolls, np.maximum(low, np.minimum(state.q, q_goal) - np.pi), low)
+        high = np.where(rolls, np.minimum(high, np.maximum(state.q, q_goal) + np.pi), high)
         try:
             path = rrt_connect(checker, state.q, q_goal, low, high, self.rng, max_iters=1500)
         except PlanningError as exc:
@@ -474,10 +475,10 @@ class Transfer:
         from random configurations (the arm's other branches: elbow up instead of the forearm
         on the table). Raises :class:`PlanningError` when none is free."""
         planner = self._planner(arm)
-        low, high = checker.joint_limits()
-        endless = ~np.isfinite(low)
-        low = np.where(endless, q0 - np.pi, low)
-        high = np.where(endless, q0 + np.pi, high)
+        low_limit, high_limit = low, high = checker.joint_limits()
+        rolls = (high - low) > 2 * np.pi  # restarts within a turn of q0 (as the RRT samples)
+        low = np.where(rolls, np.maximum(low, q0 - np.pi), low)
+        high = np.where(rolls, np.minimum(high, q0 + np.pi), high)
         seeds = [q0] + [self.rng.uniform(low, high) for _ in range(IK_RESTARTS)]
         blocked: list[tuple[str, str, float]] = []
         """The deepest contact of each IK solution found (for the error message)."""
@@ -486,9 +487,10 @@ class Transfer:
                 q = planner.solve(goal, seed, max_iters=max_iters)
             except PlanningError:
                 continue
-            # A continuous joint (forearm, wrist roll) is taken the short way round, within
-            # the servos' +-1 turn.
-            q = np.where(endless, q0 + (q - q0 + np.pi) % (2 * np.pi) - np.pi, q)
+            # A rolling joint (forearm, wrist roll) is taken the short way round where that
+            # stays within its range.
+            short = q0 + (q - q0 + np.pi) % (2 * np.pi) - np.pi
+            q = np.where(rolls & (short >= low_limit) & (short <= high_limit), short, q)
             if checker.is_free(q):
                 return q
             blocked.append(checker.contacts(q)[0])
