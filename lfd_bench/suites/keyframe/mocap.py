@@ -70,6 +70,8 @@ WORK_CENTRE = np.array([0.0, -0.35, -0.35])
 RING_RADIUS = 2.5
 RING_HEIGHT = 2.2
 HALF_FOV_DEG = 30.0
+SPHERE_MARGIN_M = 1e-6
+"""Slack on the bounding-sphere cull of the visibility test (far above rounding error)."""
 BEYOND_HORIZON_DEG = 10.0
 """A marker ball on its base is seen from its skin's half-space and a little beyond it."""
 TABLE_BOX = (np.array([-0.6, -0.8, TABLE_TOP_Z - 0.04]), np.array([0.6, -0.2, TABLE_TOP_Z]))
@@ -163,13 +165,31 @@ def cameras_seeing(
         if nrm is not None:
             facing = -np.sum(ray * nrm[sl][:, :, None, :], -1)
             in_view &= facing >= -np.sin(np.radians(BEYOND_HORIZON_DEG)) * dist
-        blocked = _hits_box(p, np.broadcast_to(cam, ray.shape), *TABLE_BOX)
+        seen = in_view & ~_hits_box(p, np.broadcast_to(cam, ray.shape), *TABLE_BOX)
+        # Most rays pass far from most capsules: a ray is tested exactly against a capsule only
+        # when the half-line from the marker towards the camera comes within the capsule's
+        # bounding sphere (plus 1 um), a superset of the rays that hit it, so the counts are
+        # exactly those of testing every ray against every occluder.
+        w_all = pts[sl]  # (t, M, 3)
+        u = -ray / dist[..., None]  # (t, M, C, 3) unit, marker to camera
+        ux, uy, uz = u[..., 0], u[..., 1], u[..., 2]
         for k, cap in enumerate(occluders):
-            a = cap.a[sl][:, None, None, :]
-            b = cap.b[sl][:, None, None, :]
-            hit = _segment_distance(p, np.broadcast_to(cam, ray.shape), a, b) < cap.radius
-            blocked |= hit & ~ignore[None, :, k, None]
-        counts[sl] = np.sum(in_view & ~blocked, axis=-1)
+            a, b = cap.a[sl], cap.b[sl]
+            centre = (a + b) / 2.0
+            bound = np.linalg.norm(b - a, axis=-1) / 2.0 + cap.radius + SPHERE_MARGIN_M
+            w = centre[:, None, :] - w_all  # (t, M, 3)
+            along = w[..., 0, None] * ux + w[..., 1, None] * uy + w[..., 2, None] * uz
+            w2 = np.sum(w * w, -1)[..., None]
+            r2 = (bound * bound)[:, None, None]
+            near = (along > -bound[:, None, None]) & (w2 - along * along < r2) | (w2 < r2)
+            near &= seen & ~ignore[None, :, k, None]
+            frame, marker, camera = np.nonzero(near)
+            if not len(frame):
+                continue
+            d = _segment_distance(w_all[frame, marker], cameras[camera], a[frame], b[frame])
+            hit = d < cap.radius
+            seen[frame[hit], marker[hit], camera[hit]] = False
+        counts[sl] = np.sum(seen, axis=-1)
     return {n: counts[:, i] for i, n in enumerate(names)}
 
 
