@@ -385,8 +385,9 @@ def idle_warp(
     his, spent holding still while the other hand worked or making keyframe gestures."""
     skill_t = np.arange(t_begin, t_end + IDLE_STEP_S, IDLE_STEP_S)
     skill_t[-1] = t_end
-    pos = {a: np.array([_target(chains[a], float(t))[0] for t in skill_t]) for a in ARMS}
-    rot = {a: [_target(chains[a], float(t))[1] for t in skill_t] for a in ARMS}
+    targets = {a: [_target(chains[a], float(t)) for t in skill_t] for a in ARMS}
+    pos = {a: np.array([p for p, _ in targets[a]]) for a in ARMS}
+    rot = {a: [r for _, r in targets[a]] for a in ARMS}
     step = np.diff(skill_t)
     moving = np.zeros(len(step), dtype=bool)
     for a in ARMS:

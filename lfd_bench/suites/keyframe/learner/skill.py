@@ -15,6 +15,7 @@ demonstration's; a jaw event pauses it while the hand closes or opens.
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from functools import cached_property
 from typing import Any, Literal
 
 import numpy as np
@@ -133,8 +134,7 @@ class Primitive:
             return np.broadcast_to(self.start, (len(u), 3)).copy()
         if self.path == "line":
             return self.start + u[:, None] * (self.end - self.start)
-        arcs = [arc_through(*self.points[i : i + 3]) for i in range(0, len(self.points) - 1, 2)]
-        lengths = np.array([a.length for a in arcs])
+        arcs, lengths = self._arcs
         s = u * lengths.sum()
         out = np.empty((len(u), 3))
         edge = 0.0
@@ -145,10 +145,21 @@ class Primitive:
             edge += arc.length
         return out
 
+    @cached_property
+    def _arcs(self) -> tuple[list[Arc], np.ndarray]:
+        """The path's arcs and their lengths (the planner asks for one point at a time, so they
+        are made once per primitive; a primitive is immutable, ``replace`` makes a new one)."""
+        arcs = [arc_through(*self.points[i : i + 3]) for i in range(0, len(self.points) - 1, 2)]
+        return arcs, np.array([a.length for a in arcs])
+
+    @cached_property
+    def _slerp(self) -> Slerp:
+        ends = Rotation.from_quat(np.array([self.quat_start, self.quat_end])[:, [1, 2, 3, 0]])
+        return Slerp([0.0, 1.0], ends)
+
     def rotation(self, u: np.ndarray) -> Rotation:
         """Orientation interpolated from start to end (slerp) at path fractions ``u``."""
-        ends = Rotation.from_quat(np.array([self.quat_start, self.quat_end])[:, [1, 2, 3, 0]])
-        return Slerp([0.0, 1.0], ends)(np.clip(np.asarray(u, dtype=float), 0.0, 1.0))
+        return self._slerp(np.clip(np.asarray(u, dtype=float), 0.0, 1.0))
 
     def fraction(self, t: np.ndarray) -> np.ndarray:
         """Path fraction at skill times ``t``: the demonstrated progress profile."""
