@@ -23,6 +23,7 @@ from typing import Any
 
 import numpy as np
 from sklearn.mixture import GaussianMixture
+from threadpoolctl import threadpool_limits
 
 
 @dataclass(frozen=True)
@@ -145,8 +146,11 @@ def fit_primitive(
 ) -> GMMModel:
     """GMM of one primitive from its demonstrations; K by hand, or by BIC when ``None``."""
     data = time_normalise(demos, n_points)
-    if n_components is None:
-        n_components, _ = choose_k_bic(
-            data, k_range, reg_covar=reg_covar, random_state=random_state
-        )
-    return fit_gmm(data, n_components, reg_covar=reg_covar, random_state=random_state)
+    # One thread, as for the library's fits (:func:`.library.fit_library`): BIC's dozens of
+    # small fits spent most of their time in oversubscribed BLAS threads (solve_triangular).
+    with threadpool_limits(1):
+        if n_components is None:
+            n_components, _ = choose_k_bic(
+                data, k_range, reg_covar=reg_covar, random_state=random_state
+            )
+        return fit_gmm(data, n_components, reg_covar=reg_covar, random_state=random_state)
