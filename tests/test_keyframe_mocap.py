@@ -261,3 +261,50 @@ def test_malformed_script_gives_one_line_error(tmp_path, text, says):
     assert says in message and "\n" not in message and str(path) in message
     with pytest.raises(InvalidTaskFileError):
         record_script(path, 0)
+
+
+def _cameras_seeing_dense(markers, occluders, cameras=mocap.CAMERAS, normals=None):
+    """The visibility test without the bounding-sphere cull: every ray against every capsule
+    (the implementation before the cull), as the reference the culled one must equal."""
+    names = list(markers)
+    p = np.stack([markers[n] for n in names], axis=1)[:, :, None, :]
+    cam = np.broadcast_to(cameras[None, None], (p.shape[0], len(names), len(cameras), 3))
+    ray = p - cam
+    dist = np.linalg.norm(ray, axis=-1)
+    axis = mocap.WORK_CENTRE - cameras
+    axis = axis / np.linalg.norm(axis, axis=1, keepdims=True)
+    in_view = np.sum(ray * axis, -1) >= np.cos(np.radians(mocap.HALF_FOV_DEG)) * dist
+    if normals is not None:
+        nrm = np.stack([normals[n] for n in names], axis=1)[:, :, None, :]
+        in_view &= -np.sum(ray * nrm, -1) >= -np.sin(np.radians(mocap.BEYOND_HORIZON_DEG)) * dist
+    blocked = mocap._hits_box(p, cam, *mocap.TABLE_BOX)
+    for cap in occluders:
+        ignore = np.array([mocap._ignored(m, cap.name) for m in names])[None, :, None]
+        d = mocap._segment_distance(p, cam, cap.a[:, None, None, :], cap.b[:, None, None, :])
+        blocked |= (d < cap.radius) & ~ignore
+    counts = np.sum(in_view & ~blocked, axis=-1)
+    return {n: counts[:, i] for i, n in enumerate(names)}
+
+
+@pytest.mark.parametrize("primitive", [0, 6, 13])
+def test_culled_visibility_equals_every_ray_against_every_capsule(primitive, monkeypatch):
+    """The bounding-sphere cull only skips exact tests that cannot hit: on a real take's
+    markers, skin normals and body capsules, the counts equal the dense test's exactly."""
+    from lfd_bench.suites.keyframe import action_layer
+
+    calls = []
+    culled = mocap.cameras_seeing
+
+    def both(markers, occluders, cameras=mocap.CAMERAS, normals=None, **kw):
+        got = culled(markers, occluders, cameras, normals, **kw)
+        want = _cameras_seeing_dense(markers, occluders, cameras, normals)
+        for name in want:
+            np.testing.assert_array_equal(got[name], want[name], err_msg=name)
+        unoccluded = _cameras_seeing_dense(markers, [], cameras, normals)
+        calls.append(sum(int(np.sum(unoccluded[n] - want[n])) for n in want))
+        return got
+
+    monkeypatch.setattr(mocap, "cameras_seeing", both)
+    spec = action_layer.load_action_script()
+    action_layer.record_take(spec, primitive, 5)
+    assert calls and sum(calls) > 0  # the body did hide markers from cameras
