@@ -137,7 +137,7 @@ def take_of(demo: Demonstration, library_arm: str = "right") -> Take:
         raise InvalidDemoFileError(
             f"demonstration of {demo.task} is no action-layer take (no 'action_layer/arm')"
         ) from None
-    rec = arm_recording(demo, arm)
+    rec = arm_recording(demo, arm, task_layer=False)
     jaw = [kind for index, kind in rec.jaw if index > 0]
     event = None
     if jaw:

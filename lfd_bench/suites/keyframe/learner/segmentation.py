@@ -77,8 +77,12 @@ def _clean(x: np.ndarray, fs: float, what: str) -> np.ndarray:
     return out
 
 
-def arm_recording(demo: Demonstration, arm: str) -> ArmRecording:
-    """Clean the end-effector, finger-angle and jaw streams of one arm and segment them."""
+def arm_recording(demo: Demonstration, arm: str, task_layer: bool = True) -> ArmRecording:
+    """Clean the end-effector, finger-angle and jaw streams of one arm and segment them.
+
+    ``task_layer``: the demonstration is a task, cut into actions at its keyframes, so a moving
+    hand without any keyframe and a segment too short to fit are refused. An action-layer take
+    (``task_layer=False``) is one primitive and needs neither."""
     fs = float(demo.meta["frame_hz"])
     try:
         ee = on_clock(demo, f"ee/{arm}")
@@ -110,14 +114,14 @@ def arm_recording(demo: Demonstration, arm: str) -> ArmRecording:
     quat /= np.linalg.norm(quat, axis=1, keepdims=True)
     n = len(pos)
     middles = [int(round((k.start + k.stop - 1) / 2)) for k in detect_keyframes(angle, fs)]
-    if not middles and _extent(pos) > UNMARKED_MOTION_M:
+    if task_layer and not middles and _extent(pos) > UNMARKED_MOTION_M:
         raise InvalidDemoFileError(
             f"{where}: no keyframe gesture, but the hand moves {_extent(pos) * 1000:.0f} mm; "
             "the task is cut into actions at keyframes (middle finger closed and opened again)"
         )
     cuts = sorted({0, n - 1, *middles})
     for a, b in zip(cuts[:-1], cuts[1:], strict=True):
-        if (b - a) / fs < MIN_SEGMENT_S:
+        if task_layer and (b - a) / fs < MIN_SEGMENT_S:
             raise InvalidDemoFileError(
                 f"{where}: segment at {a / fs:.2f}-{b / fs:.2f} s is too short to fit "
                 f"(under {MIN_SEGMENT_S} s; the recording starts or ends inside a keyframe)"
