@@ -52,6 +52,7 @@ from lfd_bench.perception.boxes import ObjectBox, box_separation, box_shell, box
 from lfd_bench.planning.cartesian import CartesianPlanner
 from lfd_bench.planning.collision import CollisionChecker
 from lfd_bench.planning.grasps import (
+    MAX_WRIST_DISTANCE,
     GripperGeometry,
     SurfaceCloud,
     is_radially_symmetric,
@@ -91,7 +92,9 @@ outweigh the antipodal counts: a top grasp of the 9 cm cup pinches its walls alo
 height, a level one a 2 cm strip, so with the 0.4 m cut the top grasp wins wherever the wrist is
 (tests/test_grasps.py). Within 8 cm of a wrist held beside the cup's wall no grasp from above is
 left, and the side grasp the paper says its planner copied wins: this radius is where we go
-beyond the paper."""
+beyond the paper. Where no grasp within it is clear and reaches every later pose (a box at the
+far edge of the arm's reach, held from outside as the person did), the authors' 0.4 m cut is
+taken instead."""
 APPROACH_CLEARANCE_M = 0.01
 """The open gripper's way to a pre-grasp keeps this far from everything (objects, table, the
 other arm) where it can (a pre-grasp beside the table top may itself be closer: then touching is
@@ -661,10 +664,13 @@ class Transfer:
                 self._contact_partner_points(program, index, obj),
             ]
         )
-        tool, score = select_grasp(
-            cloud, GripperGeometry(), obstacles, demo_wrist, reachable, self.rng,
-            max_reachability_calls=12, max_wrist_distance=DEMO_WRIST_RADIUS_M,
-        )  # fmt: skip
+        for radius, calls in ((DEMO_WRIST_RADIUS_M, 12), (MAX_WRIST_DISTANCE, 40)):
+            tool, score = select_grasp(
+                cloud, GripperGeometry(), obstacles, demo_wrist, reachable, self.rng,
+                max_reachability_calls=calls, max_wrist_distance=radius,
+            )  # fmt: skip
+            if score.reachable_fraction == 1.0 and not score.obstacle_collisions:
+                break  # else the authors' own cut, as far as the arm reaches
         if score.obstacle_collisions:
             raise PlanningError(f"no grasp of {obj} clear of the table and the other objects")
         if score.reachable_fraction < 1.0:
