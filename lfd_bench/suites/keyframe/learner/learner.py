@@ -42,7 +42,7 @@ Deviation from the paper, said plainly:
 from __future__ import annotations
 
 from collections import Counter
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 from functools import cache
 from typing import Any
@@ -187,20 +187,7 @@ class GmmPrimitivesSkill:
 
     @staticmethod
     def from_dict(data: dict[str, Any], task: TaskSpec) -> GmmPrimitivesSkill:
-        prims = {str(a): [Primitive.from_dict(p) for p in ps]
-                 for a, ps in data["primitives"].items()}  # fmt: skip
-        if set(prims) != set(ARMS):
-            raise ValueError(f"primitives for arms {sorted(prims)}, expected {list(ARMS)}")
-        names = {o.name for o in task.rigid_objects}
-        for ps in prims.values():
-            for p in ps:
-                if p.grasp is not None and p.grasp not in names:
-                    raise ValueError(f"primitive grasps {p.grasp!r}, not an object of {task.id}")
-        jaw = [JawCommand.from_dict(j) for j in data["jaw"]]
-        if any(j.arm not in ARMS for j in jaw):
-            raise ValueError("jaw command for an unknown arm")
-        return GmmPrimitivesSkill(prims, jaw, {str(k): float(v)
-                                              for k, v in data["report"].items()})  # fmt: skip
+        return GmmPrimitivesSkill(*skill_parts(data, task, Primitive.from_dict, "primitive"))
 
     def describe(self) -> str:
         lines = []
@@ -296,6 +283,29 @@ class GmmPrimitivesSkill:
             else:
                 raise PlanningError("no collision-free pose to hand an object over the container")
         return plan_skill(self, chains, ctx)
+
+
+def skill_parts(
+    data: dict[str, Any],
+    task: TaskSpec,
+    parse: Callable[[dict[str, Any]], Primitive],
+    what: str,
+) -> tuple[dict[str, list[Any]], list[JawCommand], dict[str, float]]:
+    """A keyframe skill's JSON as (per arm its ``parse``-d primitives, the jaw commands, the fit's
+    report), checked against the task: both arms present, every grasp an object of the task,
+    every jaw command for a known arm. Shared by every learner whose skill is a chain of
+    primitives per arm (``what`` names them in the errors)."""
+    prims = {str(a): [parse(p) for p in ps] for a, ps in data["primitives"].items()}
+    if set(prims) != set(ARMS):
+        raise ValueError(f"{what}s for arms {sorted(prims)}, expected {list(ARMS)}")
+    names = {o.name for o in task.rigid_objects}
+    bad = [p.grasp for ps in prims.values() for p in ps if p.grasp not in (None, *names)]
+    if bad:
+        raise ValueError(f"{what} grasps {bad[0]!r}, not an object of {task.id}")
+    jaw = [JawCommand.from_dict(j) for j in data["jaw"]]
+    if any(j.arm not in ARMS for j in jaw):
+        raise ValueError("jaw command for an unknown arm")
+    return prims, jaw, {str(k): float(v) for k, v in data["report"].items()}
 
 
 def container_offset(ctx: PlanningContext, arm: str = "left") -> Pose | None:

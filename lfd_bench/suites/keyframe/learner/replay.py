@@ -36,6 +36,7 @@ from lfd_bench.suites.keyframe.learner.learner import (
     _bind_releases,
     _extent,
     _select,
+    skill_parts,
 )
 from lfd_bench.suites.keyframe.learner.segmentation import ARMS, ArmRecording, arm_recording
 from lfd_bench.suites.keyframe.learner.skill import JawCommand, Primitive
@@ -127,19 +128,8 @@ class SegmentReplaySkill(GmmPrimitivesSkill):
 
     @staticmethod
     def from_dict(data: dict[str, Any], task: Any) -> SegmentReplaySkill:
-        prims = {str(a): [TracedPrimitive.from_dict(p) for p in ps]
-                 for a, ps in data["primitives"].items()}  # fmt: skip
-        if set(prims) != set(ARMS):
-            raise ValueError(f"segments for arms {sorted(prims)}, expected {list(ARMS)}")
-        names = {o.name for o in task.rigid_objects}
-        bad = [p.grasp for ps in prims.values() for p in ps if p.grasp not in (None, *names)]
-        if bad:
-            raise ValueError(f"segment grasps {bad[0]!r}, not an object of {task.id}")
-        jaw = [JawCommand.from_dict(j) for j in data["jaw"]]
-        if any(j.arm not in ARMS for j in jaw):
-            raise ValueError("jaw command for an unknown arm")
-        report = {str(k): float(v) for k, v in data["report"].items()}
-        return SegmentReplaySkill(prims, jaw, report)  # type: ignore[arg-type]
+        parts = skill_parts(data, task, TracedPrimitive.from_dict, "segment")
+        return SegmentReplaySkill(*parts)  # type: ignore[arg-type]
 
 
 @register(LEARNER)
