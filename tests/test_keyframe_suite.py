@@ -14,23 +14,21 @@ import os
 os.environ.setdefault("MUJOCO_GL", "egl")
 
 import json  # noqa: E402
-from functools import cache  # noqa: E402
 
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
+from keyframe_runs import fitted_skill, recorded_demos  # noqa: E402
 
 from lfd_bench.demo.record import Demonstration  # noqa: E402
 from lfd_bench.evaluation.success import evaluate_success  # noqa: E402
 from lfd_bench.exceptions import InvalidSkillFileError  # noqa: E402
 from lfd_bench.geometry import Pose  # noqa: E402
-from lfd_bench.harness.pipeline import demo_count, demo_seed, record_demo  # noqa: E402
 from lfd_bench.harness.trial import TrialSpec, perceived_qpos, run_trial, trial_seed  # noqa: E402
-from lfd_bench.learners.base import PlanningContext, get_learner, load_skill, save_skill  # noqa: E402
+from lfd_bench.learners.base import PlanningContext, load_skill, save_skill  # noqa: E402
 from lfd_bench.planning.plan import HandSegment  # noqa: E402
 from lfd_bench.sim.executor import Executor  # noqa: E402
 from lfd_bench.sim.placement import demo_placement  # noqa: E402
 from lfd_bench.sim.scene import scene_for  # noqa: E402
-from lfd_bench.suites import load  # noqa: E402
 from lfd_bench.tasks import get_task  # noqa: E402
 
 SEED = 777
@@ -39,16 +37,12 @@ PICKING = "keyframe/pick-items-v1"
 LEARNER = "gmm-primitives"
 
 
-@cache
 def demos(task_id: str) -> tuple[Demonstration, ...]:
-    load("keyframe")
-    task = get_task(task_id)
-    return tuple(record_demo(task, demo_seed(SEED, k)) for k in range(demo_count(task)))
+    return recorded_demos(task_id, SEED)
 
 
-@cache
 def skill(task_id: str):
-    return get_learner(LEARNER).fit(list(demos(task_id)), get_task(task_id))
+    return fitted_skill(task_id, LEARNER, SEED)
 
 
 def context(task_id: str) -> PlanningContext:

@@ -14,17 +14,15 @@ import os
 os.environ.setdefault("MUJOCO_GL", "egl")
 
 import json  # noqa: E402
-from functools import cache  # noqa: E402
 
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
+from keyframe_runs import fitted_skill, recorded_demos  # noqa: E402
 
 from lfd_bench.demo.record import Demonstration  # noqa: E402
 from lfd_bench.exceptions import InvalidSkillFileError  # noqa: E402
-from lfd_bench.harness.pipeline import demo_count, demo_seed, record_demo  # noqa: E402
 from lfd_bench.harness.trial import TrialSpec, run_trial, trial_seed  # noqa: E402
-from lfd_bench.learners.base import get_learner, load_skill, save_skill  # noqa: E402
-from lfd_bench.suites import load  # noqa: E402
+from lfd_bench.learners.base import load_skill, save_skill  # noqa: E402
 from lfd_bench.suites.keyframe.learner.segmentation import arm_recording  # noqa: E402
 from lfd_bench.tasks import get_task  # noqa: E402
 
@@ -34,16 +32,12 @@ SORTING = "keyframe/sort-desktop-v1"
 REPLAY = "segment-replay"
 
 
-@cache
 def demos(task_id: str) -> tuple[Demonstration, ...]:
-    load("keyframe")
-    task = get_task(task_id)
-    return tuple(record_demo(task, demo_seed(SEED, k)) for k in range(demo_count(task)))
+    return recorded_demos(task_id, SEED)
 
 
-@cache
 def skill(task_id: str, learner: str = REPLAY):
-    return get_learner(learner).fit(list(demos(task_id)), get_task(task_id))
+    return fitted_skill(task_id, learner, SEED)
 
 
 def test_replay_keeps_the_recorded_path() -> None:
