@@ -752,19 +752,14 @@ class Transfer:
         guard_on: tuple[str, np.ndarray] | None = None
         if action.ends_in_contact and action.reference != state.held:
             sensor = self._force_sensor(arm)
-            goals = close_contact(
-                goals,
+            pair = (
                 self.boxes[state.held].extent,
                 self.now[action.reference],
                 self.boxes[action.reference].extent,
-                press=CONTACT_PRESS_M if sensor is None else -CONTACT_GUARD_START_M,
             )
-            contact = None if sensor is None else contact_normal(
-                goals,
-                self.boxes[state.held].extent,
-                self.now[action.reference],
-                self.boxes[action.reference].extent,
-            )  # fmt: skip
+            contact = contact_normal(goals, *pair)
+            press = CONTACT_PRESS_M if sensor is None else -CONTACT_GUARD_START_M
+            goals = close_contact(goals, *pair, press=press)
             if sensor is not None and contact is not None:
                 guard_on = (sensor, contact[1])
         turns = list(enumerate(relaxed_yaw_options(state.pinch_in_object, state.held_round)))
