@@ -24,6 +24,8 @@ EPILOG = """examples:
   lfd-bench run kinesthetic/pick-place-block-v1 --learner dmp --trials 20 --out runs/pp
   lfd-bench demo kinesthetic/pour-water-v1 --seed 3 --out pour.npz
   lfd-bench fit pour.npz --learner dmp --out pour.dmp.json
+  lfd-bench compare kinesthetic/pick-place-block-v1 --learners dmp,waypoint-replay
+                                               paired test of two learners on the same trials
   lfd-bench check                              regression check against benchmarks/baselines
                                                (rule: lfd-bench check --help)
 """
@@ -50,6 +52,27 @@ A bad or old-format baseline file exits 2 with one line.
 """
 
 
+COMPARE_DESCRIPTION = """\
+Run every learner named in --learners on exactly the same trials of a task or
+of every task of a suite: the same demonstrations (recorded once from the
+master seed), the same trial seeds, hence the same placements, perception
+noise and camera calibration. Printed per task and in total:
+  - each learner's successes with a 95 % Wilson interval;
+  - for every pair A, B (in the order given): the discordant trials (listed in
+    compare.json as task#trial), the paired difference in success rate A - B
+    with its 95 % Newcombe (1998, method 10) interval, and the exact two-sided
+    McNemar p-value. Only discordant trials carry information; with ten
+    trials a difference needs at least 6 flips one way and none back to reach
+    p < 0.05.
+The run folder gets trials.jsonl, summary.json (with a "comparison" block)
+and compare.png (rates with intervals, pairwise p-values). Trials already on
+disk are not rerun: --resume continues this folder, --reuse RUN_DIR takes the
+matching trials of an earlier run/reproduce/compare folder made by the same
+lfd-bench version with the same seed and perception (each reused record must
+carry the trial seed this run gives that trial).
+"""
+
+
 def _int_at_least(name: str, minimum: int):
     """argparse type: an integer >= ``minimum``, with a message naming the option."""
 
@@ -68,6 +91,13 @@ def _int_at_least(name: str, minimum: int):
 
 
 _seed = _int_at_least("--seed", 0)
+
+
+def _names(text: str) -> list[str]:
+    names = [n.strip() for n in text.split(",") if n.strip()]
+    if not names:
+        raise argparse.ArgumentTypeError(f"expected comma-separated names, got {text!r}")
+    return names
 
 
 def _noise(text: str) -> float:
@@ -153,6 +183,46 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--out", type=Path, help="run directory (default runs/<suite>-<split>-<seed>)")
     s.add_argument("--json", type=Path, help="also write the summary here")
     s.add_argument("--resume", action="store_true", help="continue a run in --out")
+    s.add_argument("--perception", choices=PERCEPTION_MODES, help="override the tasks' default")
+
+    s = sub.add_parser(
+        "compare",
+        help="several learners on exactly the same trials, with paired tests",
+        description=COMPARE_DESCRIPTION,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    s.add_argument("target", help="a task id (kinesthetic/pick-place-block-v1) or a suite name")
+    s.add_argument(
+        "--learners",
+        type=_names,
+        required=True,
+        help="comma-separated learners, e.g. dmp,waypoint-replay",
+    )
+    s.add_argument(
+        "--trials", type=_int_at_least("--trials", 1), help="trials per task (default: the paper's)"
+    )
+    s.add_argument("--seed", type=_seed, help="master seed (only with --split fresh)")
+    s.add_argument(
+        "--split",
+        choices=("paper", "fresh"),
+        default="paper",
+        help="paper: the frozen seed behind the baselines; fresh: a new seed",
+    )
+    s.add_argument("--workers", type=_int_at_least("--workers", 1), default=2)
+    s.add_argument(
+        "--out", type=Path, help="run directory (default runs/compare-<target>-<split>-<seed>)"
+    )
+    s.add_argument("--json", type=Path, help="also write the summary (with the comparison) here")
+    s.add_argument("--resume", action="store_true", help="continue a comparison in --out")
+    s.add_argument(
+        "--reuse",
+        type=Path,
+        action="append",
+        default=[],
+        metavar="RUN_DIR",
+        help="take matching trials from an earlier run folder instead of rerunning them "
+        "(repeatable; same lfd-bench version, seed and perception)",
+    )
     s.add_argument("--perception", choices=PERCEPTION_MODES, help="override the tasks' default")
 
     s = sub.add_parser(
@@ -382,6 +452,49 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_compare(args: argparse.Namespace) -> int:
+    from lfd_bench.harness.compare import (
+        FIGURE_FILE,
+        compare_learners,
+        format_comparison,
+        resolve_tasks,
+        write_figure,
+    )
+    from lfd_bench.harness.pipeline import resolve_seed
+    from lfd_bench.harness.store import atomic_write_json
+    from lfd_bench.suites import get_suite
+
+    _check_json_target(args.json)
+    if args.resume and args.split == "fresh" and args.seed is None:
+        raise InvalidArgumentError("--resume --split fresh needs the --seed of the run to continue")
+    suite, _ = resolve_tasks(args.target)
+    seed = resolve_seed(get_suite(suite), args.split, args.seed)
+    out = args.out or _fresh_dir(
+        Path("runs") / f"compare-{args.target.replace('/', '.')}-{args.split}-{seed}", args.resume
+    )
+    args.run_dir = out  # for the interrupt message
+    summary = compare_learners(
+        args.target,
+        args.learners,
+        out,
+        trials=args.trials,
+        seed=seed,
+        split=args.split,
+        workers=args.workers,
+        resume=args.resume,
+        perception=args.perception,
+        reuse=args.reuse,
+    )
+    if args.json:
+        atomic_write_json(args.json, summary)
+    print(f"\n{args.target}: {', '.join(args.learners)} on the same trials "
+          f"({args.split} split, seed {seed})")  # fmt: skip
+    print(format_comparison(summary["comparison"]))
+    figure = write_figure(summary["comparison"], out / FIGURE_FILE)
+    print(f"figure: {figure}\nresults: {out}")
+    return 0
+
+
 def _cmd_check(args: argparse.Namespace) -> int:
     from lfd_bench.harness.regression import run_check, update_baseline
 
@@ -400,6 +513,7 @@ COMMANDS = {
     "fit": _cmd_fit,
     "run": _cmd_run,
     "reproduce": _cmd_reproduce,
+    "compare": _cmd_compare,
     "check": _cmd_check,
 }
 

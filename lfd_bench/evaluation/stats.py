@@ -20,6 +20,7 @@ from lfd_bench.exceptions import InvalidArgumentError
 __all__ = [
     "PairedTest",
     "mcnemar_exact",
+    "paired_difference_interval",
     "wilson_interval",
 ]
 
@@ -111,3 +112,39 @@ def mcnemar_exact(a_success: Sequence[bool], b_success: Sequence[bool]) -> Paire
         return PairedTest(n01=0, n10=0, pvalue=1.0)
     p = 2.0 * float(binom.cdf(min(n01, n10), discordant, 0.5))
     return PairedTest(n01=n01, n10=n10, pvalue=min(1.0, p))
+
+
+def paired_difference_interval(
+    a_success: Sequence[bool], b_success: Sequence[bool], confidence: float = 0.95
+) -> tuple[float, float, float]:
+    """The paired difference in success rate, A minus B, with its confidence interval.
+
+    Newcombe (1998), "Improved confidence intervals for the difference between binomial
+    proportions based on paired data", Statistics in Medicine 17, method 10: the Wilson interval
+    of each rate, combined through the correlation ``phi`` of the paired outcomes. Like Wilson it
+    stays inside [-1, 1] and is honest at 0 and 100 % where the Wald interval collapses; with
+    ``phi`` taken as 0 when a margin is empty (every trial passed or failed for one learner).
+    Returns ``(difference, lower, upper)``.
+    """
+    a = _as_bools("a_success", a_success)
+    b = _as_bools("b_success", b_success)
+    if len(a) != len(b):
+        raise InvalidArgumentError(
+            f"paired difference needs the same trials, got {len(a)} and {len(b)} results"
+        )
+    n = len(a)
+    if n == 0:
+        return 0.0, -1.0, 1.0
+    both = sum(1 for x, y in zip(a, b, strict=True) if x and y)
+    only_a = sum(1 for x, y in zip(a, b, strict=True) if x and not y)
+    only_b = sum(1 for x, y in zip(a, b, strict=True) if not x and y)
+    neither = n - both - only_a - only_b
+    p1, p2 = (both + only_a) / n, (both + only_b) / n
+    l1, u1 = wilson_interval(both + only_a, n, confidence)
+    l2, u2 = wilson_interval(both + only_b, n, confidence)
+    margins = (both + only_a) * (only_b + neither) * (both + only_b) * (only_a + neither)
+    phi = (both * neither - only_a * only_b) / math.sqrt(margins) if margins else 0.0
+    theta = p1 - p2
+    delta = math.sqrt(max(0.0, (p1 - l1) ** 2 - 2 * phi * (p1 - l1) * (u2 - p2) + (u2 - p2) ** 2))
+    eps = math.sqrt(max(0.0, (u1 - p1) ** 2 - 2 * phi * (u1 - p1) * (p2 - l2) + (p2 - l2) ** 2))
+    return theta, max(-1.0, theta - delta), min(1.0, theta + eps)
