@@ -397,7 +397,9 @@ def _cmd_run(args: argparse.Namespace) -> int:
     store.write_summary(summary, args.json)
     _print_table(summary, task.suite)
     if args.video:
-        print(f"video of trial 0: {write_video(specs[0], args.video)}")
+        video, shown = write_video(specs[0], args.video)
+        verdict = "success" if shown.success else f"failed: {shown.failure}"
+        print(f"video of trial 0 ({verdict}): {video}")
     if figures is not None:
         for path in figures(prepared, specs[0], args.plots):
             print(f"plot: {path}")

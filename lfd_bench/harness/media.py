@@ -9,32 +9,70 @@ from pathlib import Path
 
 import cv2
 import mujoco
+import numpy as np
 
+from lfd_bench.harness.results import TrialResult
 from lfd_bench.harness.trial import TrialSpec, run_trial
 from lfd_bench.sim.executor import TRACE_HZ
+from lfd_bench.sim.scene import scene_for
 
 VIDEO_SIZE = (640, 480)
 VIDEO_CAMERA = "front"
+CAPTION_S = 2.0
+"""How long the verdict is shown at the end (over the last frame, or over the start scene of a
+trial whose plan failed, so that such a video still shows what the robot faced and why)."""
 
 
-def write_video(spec: TrialSpec, path: Path) -> Path:
-    """Rerun a trial in this process and record it from the front camera at 25 frames/s."""
+def _caption(image: np.ndarray, result: TrialResult) -> np.ndarray:
+    """The verdict written over a frame: success, or the failure reason wrapped to fit."""
+    out = image.copy()
+    text = "success" if result.success else f"failed: {result.failure}"
+    words, lines, line = text.split(), [], ""
+    for word in words:
+        if len(line) + len(word) + 1 > 56:
+            lines.append(line)
+            line = word
+        else:
+            line = f"{line} {word}".strip()
+    lines.append(line)
+    colour = (40, 200, 40) if result.success else (230, 40, 40)
+    for k, content in enumerate(lines[:6]):
+        y = 30 + 26 * k
+        cv2.putText(out, content, (12, y), cv2.FONT_HERSHEY_SIMPLEX, 0.6, (0, 0, 0), 4)
+        cv2.putText(out, content, (12, y), cv2.FONT_HERSHEY_SIMPLEX, 0.6, colour, 1)
+    return out
+
+
+def write_video(spec: TrialSpec, path: Path) -> tuple[Path, TrialResult]:
+    """Rerun a trial in this process and record it from the front camera at the trace rate,
+    ending with the verdict; returns the file and the trial's result."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     writer = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"mp4v"), TRACE_HZ, VIDEO_SIZE)
-    renderer = None
+    renderer: mujoco.Renderer | None = None
+    last: list[np.ndarray] = []
 
-    def frame(scene) -> None:
+    def render(scene) -> np.ndarray:
         nonlocal renderer
         if renderer is None:
             renderer = mujoco.Renderer(scene.model, VIDEO_SIZE[1], VIDEO_SIZE[0])
         renderer.update_scene(scene.data, camera=VIDEO_CAMERA)
-        writer.write(cv2.cvtColor(renderer.render(), cv2.COLOR_RGB2BGR))
+        return renderer.render()
+
+    def frame(scene) -> None:
+        image = render(scene)
+        writer.write(cv2.cvtColor(image, cv2.COLOR_RGB2BGR))
+        last[:] = [image]
 
     try:
-        run_trial(spec, on_sample=frame)
+        result, _ = run_trial(spec, on_sample=frame)
+        # No frame means nothing moved (no plan, or a plan refused): show the scene as placed.
+        still = last[0] if last else render(scene_for(spec.task))
+        captioned = cv2.cvtColor(_caption(still, result), cv2.COLOR_RGB2BGR)
+        for _ in range(int(CAPTION_S * TRACE_HZ)):
+            writer.write(captioned)
     finally:
         writer.release()
         if renderer is not None:
             renderer.close()
-    return path
+    return path, result
