@@ -144,7 +144,15 @@ def build_parser() -> argparse.ArgumentParser:
 
     s = sub.add_parser("run", help="run randomised trials of one task with one learner")
     s.add_argument("task", help="task id")
-    s.add_argument("--learner", required=True, help="learner name")
+    who = s.add_mutually_exclusive_group(required=True)
+    who.add_argument("--learner", help="learner name (see lfd-bench list)")
+    who.add_argument(
+        "--policy",
+        metavar="MODULE:CALLABLE",
+        help="instead of a learner: any policy observation -> action, imported from "
+        "MODULE (e.g. my_pkg.bc:policy), run through the task's gymnasium env on the same "
+        "trial seeds and judged by the same predicate (README: observation and action spaces)",
+    )
     s.add_argument("--skill", type=Path, help="skill .json (default: demonstrate and fit now)")
     s.add_argument("--trials", type=_int_at_least("--trials", 1), default=10)
     s.add_argument(
@@ -362,8 +370,17 @@ def _sha256(path: Path) -> str:
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
+    import dataclasses
+
     from lfd_bench.harness.media import write_video
-    from lfd_bench.harness.pipeline import make_summary, prepare_task, summary_rows, trial_specs
+    from lfd_bench.harness.pipeline import (
+        Prepared,
+        make_summary,
+        prepare_task,
+        summary_rows,
+        trial_specs,
+    )
+    from lfd_bench.harness.policy import load_policy, policy_label
     from lfd_bench.harness.runner import run_trials
     from lfd_bench.harness.store import TrialStore
     from lfd_bench.learners.base import get_learner
@@ -372,7 +389,13 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
     task = get_task(args.task)
     suite = load(task.suite)
-    get_learner(args.learner)
+    if args.policy:
+        load_policy(args.policy)  # a bad name fails here, before anything is written
+        if args.skill or args.plots:
+            raise InvalidArgumentError("--skill and --plots belong to learners, not --policy")
+    else:
+        get_learner(args.learner)
+    name = policy_label(args.policy) if args.policy else args.learner
     figures = suite.figure_writer() if args.plots else None
     if args.plots and figures is None:
         raise InvalidArgumentError(f"--plots: the {task.suite} suite has no figures")
@@ -381,16 +404,22 @@ def _cmd_run(args: argparse.Namespace) -> int:
         raise InvalidArgumentError("--position-noise applies to --perception oracle only")
     config = {
         "task": task.id,
-        "learner": args.learner,
+        "learner": name,
         "seed": args.seed,
         "perception": args.perception,
         "position_noise": args.position_noise,
         "skill_sha256": _sha256(args.skill) if args.skill else None,
     }
     store = TrialStore(args.out, config, args.resume)
-    prepared = prepare_task(task, [args.learner], args.seed, args.out, args.skill, args.resume)
+    if args.policy:
+        # A policy learns nothing here: no demonstration, no skill; it drives the env.
+        prepared = Prepared(task, [], {name: {}})
+    else:
+        prepared = prepare_task(task, [name], args.seed, args.out, args.skill, args.resume)
     specs = trial_specs(prepared, args.trials, args.seed, args.perception, args.position_noise)
-    results = run_trials(specs, store, args.workers, desc=f"{task.id} / {args.learner}")
+    if args.policy:
+        specs = [dataclasses.replace(s, policy=args.policy) for s in specs]
+    results = run_trials(specs, store, args.workers, desc=f"{task.id} / {name}")
     summary = make_summary(
         args.seed, "custom", summary_rows([prepared], results), results, task.suite
     )

@@ -261,7 +261,7 @@ def summary_rows(prepared: list[Prepared], results: list[TrialResult]) -> list[d
         row["harness_overhead"] = _overhead(group)
         moved = [v for r in group for k, v in r.metrics.items() if k.startswith("displacement_m/")]
         row["displacement_m"] = [min(moved), max(moved)] if moved else None
-        row["demo_task_success"] = demos[0].meta.get("task_success")
+        row["demo_task_success"] = demos[0].meta.get("task_success") if demos else None
         row["demonstrations"] = len(demos)
     return rows
 

@@ -58,6 +58,9 @@ class TrialSpec:
     calibration_seed: int | None = None
     """Seed of the camera's calibration error, the same for every trial of a run (the run's
     master seed); ``None``: each trial draws its own from its perception stream."""
+    policy: str | None = None
+    """``module:callable`` of a policy driving the task's env instead of a learner's skill
+    (:mod:`lfd_bench.harness.policy`); ``skill`` is then empty."""
 
 
 @cache
@@ -113,6 +116,10 @@ def run_trial(
 
     ``on_sample`` is called at every trace sample of the execution (for videos).
     """
+    if spec.policy is not None:
+        from lfd_bench.harness.policy import run_policy_trial
+
+        return run_policy_trial(spec, on_sample), None
     task = get_task(spec.task)
     scene = scene_for(spec.task)  # compiled once per process: not part of the trial's time
     skill = _skill(
