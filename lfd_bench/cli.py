@@ -172,7 +172,10 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--position-noise", type=_noise, default=0.0, help="oracle noise std (m)")
     s.add_argument("--video", type=Path, help="write an .mp4 of trial 0")
     s.add_argument(
-        "--plots", type=Path, help="write demonstrated-vs-generated trajectory PNGs here"
+        "--plots",
+        type=Path,
+        help="write figures of trial 0 here: joints over time, hand and object paths (any "
+        "learner or policy), and the suite's own figures where it has them",
     )
 
     s = sub.add_parser("reproduce", help="a paper's table: all its tasks and learners")
@@ -372,7 +375,7 @@ def _sha256(path: Path) -> str:
 def _cmd_run(args: argparse.Namespace) -> int:
     import dataclasses
 
-    from lfd_bench.harness.media import write_video
+    from lfd_bench.harness.media import write_trial_plots, write_video
     from lfd_bench.harness.pipeline import (
         Prepared,
         make_summary,
@@ -391,14 +394,12 @@ def _cmd_run(args: argparse.Namespace) -> int:
     suite = load(task.suite)
     if args.policy:
         load_policy(args.policy)  # a bad name fails here, before anything is written
-        if args.skill or args.plots:
-            raise InvalidArgumentError("--skill and --plots belong to learners, not --policy")
+        if args.skill:
+            raise InvalidArgumentError("--skill belongs to learners, not --policy")
     else:
         get_learner(args.learner)
     name = policy_label(args.policy) if args.policy else args.learner
     figures = suite.figure_writer() if args.plots else None
-    if args.plots and figures is None:
-        raise InvalidArgumentError(f"--plots: the {task.suite} suite has no figures")
     _check_json_target(args.json)
     if args.position_noise and (args.perception or task.perception) != "oracle":
         raise InvalidArgumentError("--position-noise applies to --perception oracle only")
@@ -429,9 +430,14 @@ def _cmd_run(args: argparse.Namespace) -> int:
         video, shown = write_video(specs[0], args.video)
         verdict = "success" if shown.success else f"failed: {shown.failure}"
         print(f"video of trial 0 ({verdict}): {video}")
-    if figures is not None:
-        for path in figures(prepared, specs[0], args.plots):
+    if args.plots:
+        # What trial 0 did, for any learner; then the suite's own figures where it has them
+        # (they may need the learner's own primitives and skip learners without them).
+        for path in write_trial_plots(specs[0], args.plots):
             print(f"plot: {path}")
+        if figures is not None and not args.policy:
+            for path in figures(prepared, specs[0], args.plots):
+                print(f"plot: {path}")
     print(f"results: {store.out_dir}")
     return 0
 

@@ -62,3 +62,24 @@ def test_a_failed_plan_still_gives_a_video_of_the_scene_with_the_reason(tmp_path
     assert len(np.unique(frame.reshape(-1, 3) // 32, axis=0)) > 10
     red = (frame[..., 2] > 180) & (frame[..., 1] < 90) & (frame[..., 0] < 90)
     assert red[:200].sum() > 200, "the failure caption is missing"
+
+
+def test_plots_of_any_learner_show_the_trial_even_when_its_plan_failed(tmp_path):
+    from lfd_bench.harness.media import write_trial_plots
+
+    spec = TrialSpec(PICK, "test-unplannable", {}, 0, 123, "oracle")
+    paths = write_trial_plots(spec, tmp_path)
+    assert [p.name for p in paths] == ["joints.png", "paths.png"]
+    for path in paths:
+        image = cv2.imread(str(path))
+        assert image is not None and image.shape[0] > 300
+
+
+def test_run_plots_writes_the_trial_figures_and_the_suites_own(tmp_path):
+    from test_cli import cli
+
+    proc = cli("run", PICK, "--learner", "waypoint-replay", "--trials", "1",
+               "--out", str(tmp_path / "r"), "--plots", str(tmp_path / "p"))  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    written = sorted(p.name for p in (tmp_path / "p").glob("*.png"))
+    assert {"joints.png", "paths.png"} <= set(written) and len(written) > 2, written

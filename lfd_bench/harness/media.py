@@ -1,4 +1,8 @@
-"""Things to look at: a video of a trial; a suite's own figures come from its ``figures`` hook.
+"""Things to look at: a video of a trial, and figures of what a trial did.
+
+A suite may bring its own figures (its ``figures`` hook: the kinesthetic paper's Figs. 6-7);
+:func:`write_trial_plots` draws, for any learner on any task, what the robot and the objects did
+in trial 0 (joint trajectories, hand and object paths), so ``--plots`` works everywhere.
 
 Rendering happens only here and in perception; success never depends on it.
 """
@@ -76,3 +80,62 @@ def write_video(spec: TrialSpec, path: Path) -> tuple[Path, TrialResult]:
         if renderer is not None:
             renderer.close()
     return path, result
+
+
+def write_trial_plots(spec: TrialSpec, out_dir: Path) -> list[Path]:
+    """Rerun a trial and plot its joints over time and its hand and object paths (top and side
+    views), titled with the verdict; a trial whose plan failed shows where things stood."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    t: list[float] = []
+    q: list[np.ndarray] = []
+    hands: list[list[np.ndarray]] = []
+    objects: dict[str, list[np.ndarray]] = {}
+
+    def sample(scene) -> None:
+        t.append(float(scene.data.time))
+        q.append(scene.arm_q())
+        hands.append([scene.tcp_pose(k).pos.copy() for k in range(len(scene.robot.arms))])
+        for o in scene.task.rigid_objects:
+            objects.setdefault(o.name, []).append(scene.object_pose(o.name).pos.copy())
+
+    result, _ = run_trial(spec, on_sample=sample)
+    if not t:  # nothing moved: the start, once
+        sample(scene_for(spec.task))
+    verdict = "success" if result.success else f"failed: {result.failure}"
+    title = f"{spec.task} / {spec.learner}, trial {spec.trial}: {verdict}"
+    paths = []
+
+    fig, ax = plt.subplots(figsize=(9, 4.5))
+    ax.plot(t, np.array(q))
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("joint position (rad; base m)")
+    ax.set_title(title[:110], fontsize=9)
+    fig.tight_layout()
+    paths.append(out_dir / "joints.png")
+    fig.savefig(paths[-1], dpi=110)
+    plt.close(fig)
+
+    fig, (top, side) = plt.subplots(1, 2, figsize=(11, 5))
+    tracks = {f"hand {arm.name}": np.array([h[k] for h in hands])
+              for k, arm in enumerate(scene_for(spec.task).robot.arms)}  # fmt: skip
+    tracks.update({name: np.array(p) for name, p in objects.items()})
+    for name, xyz in tracks.items():
+        style = "-" if name.startswith("hand") else "--"
+        for view, (i, j) in ((top, (0, 1)), (side, (0, 2))):
+            (line,) = view.plot(xyz[:, i], xyz[:, j], style, label=name)
+            view.plot(xyz[0, i], xyz[0, j], "o", color=line.get_color())
+    top.set(xlabel="x (m)", ylabel="y (m)", title="from above (o: start)", aspect="equal")
+    side.set(xlabel="x (m)", ylabel="z (m)", title="from the side", aspect="equal")
+    top.legend(fontsize=7)
+    fig.suptitle(title[:110], fontsize=9)
+    fig.tight_layout()
+    paths.append(out_dir / "paths.png")
+    fig.savefig(paths[-1], dpi=110)
+    plt.close(fig)
+    return paths
