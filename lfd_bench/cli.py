@@ -117,6 +117,21 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
 
 
+def _executor_args(s: argparse.ArgumentParser) -> None:
+    s.add_argument(
+        "--executor",
+        choices=("process", "ray"),
+        default="process",
+        help="where trials run: process (a local pool of --workers processes) or ray (Ray "
+        "tasks; pip install 'lfd-bench[ray]'); records are the same either way",
+    )
+    s.add_argument(
+        "--address",
+        help="with --executor ray: the cluster to join (auto, HOST:PORT); default: start a "
+        "local Ray instance of --workers CPUs",
+    )
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(
         prog="lfd-bench",
@@ -159,6 +174,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--seed", type=_seed, default=0, help="master seed; trial i is the same for any learner"
     )
     s.add_argument("--workers", type=_int_at_least("--workers", 1), default=1, help="processes")
+    _executor_args(s)
     s.add_argument(
         "--out", type=Path, required=True, help="run directory (trials.jsonl, summary.json)"
     )
@@ -191,6 +207,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="paper: the frozen seed behind the baselines; fresh: a new seed",
     )
     s.add_argument("--workers", type=_int_at_least("--workers", 1), default=2)
+    _executor_args(s)
     s.add_argument("--out", type=Path, help="run directory (default runs/<suite>-<split>-<seed>)")
     s.add_argument("--json", type=Path, help="also write the summary here")
     s.add_argument("--resume", action="store_true", help="continue a run in --out")
@@ -220,6 +237,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="paper: the frozen seed behind the baselines; fresh: a new seed",
     )
     s.add_argument("--workers", type=_int_at_least("--workers", 1), default=2)
+    _executor_args(s)
     s.add_argument(
         "--out", type=Path, help="run directory (default runs/compare-<target>-<split>-<seed>)"
     )
@@ -244,6 +262,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     s.add_argument("--baseline", type=Path, help="directory of <suite>.json baselines")
     s.add_argument("--workers", type=_int_at_least("--workers", 1), default=2)
+    _executor_args(s)
     s.add_argument("--out", type=Path, help="run directory (default: a temporary one)")
     s.add_argument("--resume", action="store_true", help="continue a check run kept in --out")
     s.add_argument(
@@ -420,7 +439,14 @@ def _cmd_run(args: argparse.Namespace) -> int:
     specs = trial_specs(prepared, args.trials, args.seed, args.perception, args.position_noise)
     if args.policy:
         specs = [dataclasses.replace(s, policy=args.policy) for s in specs]
-    results = run_trials(specs, store, args.workers, desc=f"{task.id} / {name}")
+    results = run_trials(
+        specs,
+        store,
+        args.workers,
+        desc=f"{task.id} / {name}",
+        executor=args.executor,
+        address=args.address,
+    )
     summary = make_summary(
         args.seed, "custom", summary_rows([prepared], results), results, task.suite
     )
@@ -482,6 +508,8 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
             resume=args.resume,
             json_path=json_path,
             perception=args.perception,
+            executor=args.executor,
+            address=args.address,
         )
         print(f"\n{name}: paper vs simulation ({args.split} split, seed {seed})")
         _print_table(summary, name)
@@ -521,6 +549,8 @@ def _cmd_compare(args: argparse.Namespace) -> int:
         resume=args.resume,
         perception=args.perception,
         reuse=args.reuse,
+        executor=args.executor,
+        address=args.address,
     )
     if args.json:
         atomic_write_json(args.json, summary)
@@ -537,11 +567,17 @@ def _cmd_check(args: argparse.Namespace) -> int:
 
     if args.update:
         path = update_baseline(
-            args.update, args.baseline or Path("benchmarks/baselines"), args.workers
+            args.update,
+            args.baseline or Path("benchmarks/baselines"),
+            args.workers,
+            args.executor,
+            args.address,
         )
         print(f"wrote {path}")
         return 0
-    return run_check(args.baseline, args.workers, args.out, args.resume)
+    return run_check(
+        args.baseline, args.workers, args.out, args.resume, args.executor, args.address
+    )
 
 
 COMMANDS = {

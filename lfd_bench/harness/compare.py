@@ -254,6 +254,8 @@ def compare_learners(
     perception: str | None = None,
     reuse: Sequence[Path] = (),
     quiet: bool = False,
+    executor: str = "process",
+    address: str | None = None,
 ) -> dict[str, Any]:
     """Run (or reuse) every learner on the same trials of a task or suite and compare them."""
     learners = list(dict.fromkeys(learners))
@@ -297,7 +299,9 @@ def compare_learners(
     adopted = _adopt(store, specs, reusable)
     if adopted and not quiet:
         print(f"reused {adopted} trials from {', '.join(map(str, reuse))}")
-    results = run_trials(specs, store, workers, desc=f"compare {target}", quiet=quiet)
+    results = run_trials(
+        specs, store, workers, f"compare {target}", quiet, executor=executor, address=address
+    )
     summary = make_summary(master, split, summary_rows(prepared, results), results, suite)
     summary["comparison"] = comparison(results, learners)
     summary["comparison"]["reused_trials"] = adopted

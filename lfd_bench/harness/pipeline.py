@@ -308,8 +308,11 @@ def reproduce_suite(
     json_path: Path | None = None,
     perception: str | None = None,
     quiet: bool = False,
+    executor: str = "process",
+    address: str | None = None,
 ) -> dict[str, Any]:
-    """Rerun a paper's experiments: every task, every learner of its comparison."""
+    """Rerun a paper's experiments: every task, every learner of its comparison (trials on
+    ``executor``, see :func:`~lfd_bench.harness.runner.run_trials`)."""
     suite = load(suite_name)
     master = resolve_seed(suite, split, seed)
     tasks = [get_task(t) for t in registry().ids(suite_name)]
@@ -340,7 +343,13 @@ def reproduce_suite(
         for s in trial_specs(p, trials or p.task.trials_paper, master, perception)
     ]
     results = run_trials(
-        specs, store, workers, desc=f"{suite_name} ({split}, seed {master})", quiet=quiet
+        specs,
+        store,
+        workers,
+        desc=f"{suite_name} ({split}, seed {master})",
+        quiet=quiet,
+        executor=executor,
+        address=address,
     )
     rows = summary_rows(prepared, results)
     summary = make_summary(master, split, rows, results, suite_name)

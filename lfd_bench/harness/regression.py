@@ -32,7 +32,12 @@ def baseline_files(directory: Path | None) -> list[Path]:
 
 
 def run_check(
-    directory: Path | None, workers: int, out: Path | None = None, resume: bool = False
+    directory: Path | None,
+    workers: int,
+    out: Path | None = None,
+    resume: bool = False,
+    executor: str = "process",
+    address: str | None = None,
 ) -> int:
     """Returns the exit code: 0 when no suite changed significantly, 1 otherwise.
 
@@ -65,6 +70,8 @@ def run_check(
                 split="paper",
                 workers=workers,
                 resume=resume,
+                executor=executor,
+                address=address,
             )
         report = compare_with_baseline(summary["trials"], baseline)
         print(f"{baseline['suite']} against {path}:")
@@ -85,7 +92,13 @@ def _trials(baseline: dict) -> int | None:
     return max(e["trials"] for e in baseline["results"])
 
 
-def update_baseline(suite: str, directory: Path, workers: int) -> Path:
+def update_baseline(
+    suite: str,
+    directory: Path,
+    workers: int,
+    executor: str = "process",
+    address: str | None = None,
+) -> Path:
     """Rerun a suite's paper split and write its baseline (a maintainer's deliberate act)."""
     spec = get_suite(suite)
     with tempfile.TemporaryDirectory(prefix="lfd-bench-baseline-") as tmp:
@@ -97,6 +110,8 @@ def update_baseline(suite: str, directory: Path, workers: int) -> Path:
             split="paper",
             workers=workers,
             resume=False,
+            executor=executor,
+            address=address,
         )
     path = Path(directory) / f"{suite}.json"
     baseline = baseline_from_trials(suite, "paper", spec.paper_seed, summary["trials"])

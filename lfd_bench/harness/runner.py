@@ -95,7 +95,7 @@ def worker_pool(workers: int) -> Iterator[ProcessPoolExecutor]:
     pool.shutdown(wait=True)
 
 
-def _safe_worker(spec: TrialSpec) -> TrialResult:
+def safe_trial(spec: TrialSpec) -> TrialResult:
     """Run a trial; an unexpected exception becomes a recorded failure naming the error."""
     try:
         return run_trial_worker(spec)
@@ -120,14 +120,27 @@ def _postfix(bar: tqdm, done: list[TrialResult]) -> None:
         bar.set_postfix_str(f"success {sum(r.success for r in done)}/{len(done)}")
 
 
+EXECUTORS = ("process", "ray")
+"""Where trials run: ``process``, a pool of local processes (:func:`worker_pool`); ``ray``, Ray
+tasks on a local instance or a cluster (:mod:`.ray_executor`)."""
+
+
 def run_trials(
     specs: Sequence[TrialSpec],
     store: TrialStore,
     workers: int = 1,
     desc: str = "trials",
     quiet: bool = False,
+    executor: str = "process",
+    address: str | None = None,
 ) -> list[TrialResult]:
-    """Run the specs not yet in ``store``; returns every stored result of these specs."""
+    """Run the specs not yet in ``store``; returns every stored result of these specs.
+
+    ``executor`` picks where (:data:`EXECUTORS`); ``address`` is the Ray cluster to join
+    (``auto``, ``HOST:PORT``; None starts a local instance of ``workers`` CPUs).
+    """
+    if executor not in EXECUTORS:
+        raise LfdBenchError(f"unknown executor {executor!r}; valid: {', '.join(EXECUTORS)}")
     wanted = {(s.task, s.learner, s.trial) for s in specs}
     done_keys = store.done_keys
     todo = [s for s in specs if (s.task, s.learner, s.trial) not in done_keys]
@@ -141,24 +154,28 @@ def run_trials(
         dynamic_ncols=True,
     )
     _postfix(bar, finished)
+
+    def keep(result: TrialResult) -> None:
+        store.append(result)
+        finished.append(result)
+        bar.update(1)
+        _postfix(bar, finished)
+
     try:
-        if workers <= 1 or len(todo) <= 1:
+        if executor == "ray" and todo:
+            from lfd_bench.harness.ray_executor import ray_results
+
+            for result in ray_results(todo, workers, address):
+                keep(result)
+        elif workers <= 1 or len(todo) <= 1:
             for spec in todo:
-                result = _safe_worker(spec)
-                store.append(result)
-                finished.append(result)
-                bar.update(1)
-                _postfix(bar, finished)
+                keep(safe_trial(spec))
         else:
             with worker_pool(workers) as pool:
-                futures = [pool.submit(_safe_worker, s) for s in todo]
+                futures = [pool.submit(safe_trial, s) for s in todo]
                 try:
                     for future in as_completed(futures):
-                        result = future.result()
-                        store.append(result)
-                        finished.append(result)
-                        bar.update(1)
-                        _postfix(bar, finished)
+                        keep(future.result())
                 except BrokenProcessPool:
                     # A worker killed from outside (out of memory, a signal): keep what finished.
                     raise LfdBenchError(
