@@ -403,6 +403,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
         trial_specs,
     )
     from lfd_bench.harness.policy import load_policy, policy_label
+    from lfd_bench.harness.report import write_report
     from lfd_bench.harness.runner import run_trials
     from lfd_bench.harness.store import TrialStore
     from lfd_bench.learners.base import get_learner
@@ -456,14 +457,18 @@ def _cmd_run(args: argparse.Namespace) -> int:
         video, shown = write_video(specs[0], args.video)
         verdict = "success" if shown.success else f"failed: {shown.failure}"
         print(f"video of trial 0 ({verdict}): {video}")
+    media: list[Path] = []
+    if args.video:
+        media.append(video)
     if args.plots:
         # What trial 0 did, for any learner; then the suite's own figures where it has them
         # (they may need the learner's own primitives and skip learners without them).
-        for path in write_trial_plots(specs[0], args.plots):
-            print(f"plot: {path}")
+        media += write_trial_plots(specs[0], args.plots)
         if figures is not None and not args.policy:
-            for path in figures(prepared, specs[0], args.plots):
-                print(f"plot: {path}")
+            media += figures(prepared, specs[0], args.plots)
+        for path in media[bool(args.video) :]:
+            print(f"plot: {path}")
+    print(f"report: {write_report(store.out_dir, suite.columns, media)}")
     print(f"results: {store.out_dir}")
     return 0
 
@@ -480,6 +485,7 @@ def _fresh_dir(base: Path, resume: bool) -> Path:
 
 def _cmd_reproduce(args: argparse.Namespace) -> int:
     from lfd_bench.harness.pipeline import reproduce_suite, resolve_seed
+    from lfd_bench.harness.report import write_report
     from lfd_bench.suites import get_suite, suite_names
 
     _check_json_target(args.json)
@@ -513,6 +519,7 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
         )
         print(f"\n{name}: paper vs simulation ({args.split} split, seed {seed})")
         _print_table(summary, name)
+        print(f"report: {write_report(out, suite.columns)}")
         print(f"results: {out}" + (f", summary also in {json_path}" if json_path else ""))
     return 0
 
@@ -526,6 +533,7 @@ def _cmd_compare(args: argparse.Namespace) -> int:
         write_figure,
     )
     from lfd_bench.harness.pipeline import resolve_seed
+    from lfd_bench.harness.report import write_report
     from lfd_bench.harness.store import atomic_write_json
     from lfd_bench.suites import get_suite
 
@@ -558,7 +566,8 @@ def _cmd_compare(args: argparse.Namespace) -> int:
           f"({args.split} split, seed {seed})")  # fmt: skip
     print(format_comparison(summary["comparison"]))
     figure = write_figure(summary["comparison"], out / FIGURE_FILE)
-    print(f"figure: {figure}\nresults: {out}")
+    print(f"figure: {figure}")
+    print(f"report: {write_report(out, get_suite(suite).columns)}\nresults: {out}")
     return 0
 
 

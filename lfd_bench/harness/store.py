@@ -19,7 +19,7 @@ from typing import Any
 from lfd_bench.exceptions import InvalidArgumentError
 from lfd_bench.harness.results import TrialResult, json_safe
 
-__all__ = ["RESULT_CONFIG_KEYS", "TrialStore", "atomic_write_json"]
+__all__ = ["RESULT_CONFIG_KEYS", "TrialStore", "atomic_write_json", "atomic_write_text"]
 
 RUN_FILE = "run.json"
 TRIALS_FILE = "trials.jsonl"
@@ -59,16 +59,14 @@ def _fsync_dir(path: Path) -> None:
         os.close(fd)
 
 
-def atomic_write_json(path: Path, data: Any) -> None:
-    """Write ``data`` as JSON to ``path`` so that readers see the old file or the new, never half.
+def atomic_write_text(path: Path, text: str) -> None:
+    """Write ``text`` to ``path`` so that readers see the old file or the new, never half.
 
     The text goes to a temporary file in the same directory (``os.replace`` is atomic only within
     one file system), is fsynced, then renamed over ``path``. Parent directories are created.
-    Non-finite floats become ``null``.
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    text = json.dumps(json_safe(data), indent=2, allow_nan=False) + "\n"
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
         with os.fdopen(fd, "w", encoding="utf-8") as f:
@@ -80,6 +78,12 @@ def atomic_write_json(path: Path, data: Any) -> None:
         Path(tmp).unlink(missing_ok=True)
         raise
     _fsync_dir(path.parent)
+
+
+def atomic_write_json(path: Path, data: Any) -> None:
+    """Write ``data`` as JSON to ``path`` atomically (:func:`atomic_write_text`); non-finite
+    floats become ``null``."""
+    atomic_write_text(path, json.dumps(json_safe(data), indent=2, allow_nan=False) + "\n")
 
 
 def _config_differences(stored: Mapping, current: Mapping, keys: Iterable[str]) -> list[str]:

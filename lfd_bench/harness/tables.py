@@ -115,6 +115,14 @@ def format_table(rows: list[dict], metric_columns: list[MetricColumn]) -> str:
     """
     if not rows:
         return "(no results)"
+    return _render(*table_columns(rows, metric_columns))
+
+
+def table_columns(
+    rows: list[dict], metric_columns: list[MetricColumn]
+) -> tuple[list[str], list[list[str]]]:
+    """The headers and the cell texts, column by column, of :func:`format_table` (which renders
+    them as text; the HTML report puts the same cells in a table)."""
     headers = ["Task", "Learner", "Success (95% CI)", "Paper"]
     columns = [
         [str(r["task"]) for r in rows],
@@ -125,7 +133,7 @@ def format_table(rows: list[dict], metric_columns: list[MetricColumn]) -> str:
     for col in metric_columns:
         headers.append(col.header if col.paper_key is None else f"{col.header} (paper)")
         columns.append(_join_parts([_metric_parts(r, col) for r in rows], [True, False]))
-    return _render(headers, columns)
+    return headers, columns
 
 
 def format_failures(rows: list[dict]) -> str:
