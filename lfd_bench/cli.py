@@ -28,6 +28,8 @@ EPILOG = """examples:
                                                paired test of two learners on the same trials
   lfd-bench check                              regression check against benchmarks/baselines
                                                (rule: lfd-bench check --help)
+  lfd-bench export runs/pp --format robomimic --what both --out pp.hdf5
+                                               training data (lfd-bench export --help)
 """
 
 
@@ -70,6 +72,35 @@ disk are not rerun: --resume continues this folder, --reuse RUN_DIR takes the
 matching trials of an earlier run/reproduce/compare folder made by the same
 lfd-bench version with the same seed and perception (each reused record must
 carry the trial seed this run gives that trial).
+"""
+
+
+EXPORT_DESCRIPTION = """\
+Export a run folder (from run, reproduce or compare) to the formats people
+train on:
+  --format robomimic  one HDF5 file (robomimic's layout: data/demo_<k> with
+                      obs/<key>, actions, rewards, dones; data attrs total and
+                      env_args). Demonstrations also keep their raw record, so
+                      lfd_bench.export.read_demonstrations(file) gives back
+                      Demonstration objects that lfd-bench fit can learn from.
+  --format lerobot    a folder of LeRobot v2.0 datasets, one per kind and task
+                      (OUT/demonstrations/<task>/, OUT/trials/<task>/): meta/
+                      info.json, episodes.jsonl, tasks.jsonl, stats.json and
+                      data/chunk-000/episode_<i>.parquet. No camera frames.
+What goes in (--what):
+  demos   the run's demonstrations on a 25 Hz clock (zero-order hold of each
+          stream; truth/* streams are not observations). Actions where a robot
+          was moved (kinesthetic): the next tick's joints and the gripper
+          command; an observed human has none (0 columns).
+  trials  the recorded trials, rerun (they are deterministic) from the run's
+          demonstrations and skills: joints, hand openings, the objects' true
+          poses and the env's actions (servo set-points, hand closure 0-1),
+          reward 1 at the last step of a success. A rerun that does not end
+          as recorded stops the export (code or versions changed).
+  both    both (default).
+Version stamps (lfd-bench, simulator, task versions, export format) travel
+with the data. --out must not exist or be an empty folder: nothing is
+overwritten; the export is written beside it and renamed into place.
 """
 
 
@@ -251,6 +282,22 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="SUITE",
         help="instead: rerun SUITE's paper split and write "
         "its baseline into --baseline (default benchmarks/baselines)",
+    )
+
+    s = sub.add_parser(
+        "export",
+        help="demonstrations and trials as robomimic HDF5 or a LeRobot dataset",
+        description=EXPORT_DESCRIPTION,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    s.add_argument("run_dir", type=Path, metavar="RUN_DIR", help="a run/reproduce/compare folder")
+    s.add_argument("--format", choices=("robomimic", "lerobot"), required=True)
+    s.add_argument("--what", choices=("demos", "trials", "both"), default="both")
+    s.add_argument(
+        "--out", type=Path, required=True, help="the .hdf5 file (robomimic) or folder (lerobot)"
+    )
+    s.add_argument(
+        "--workers", type=_int_at_least("--workers", 1), default=1, help="processes for reruns"
     )
     return p
 
@@ -544,6 +591,15 @@ def _cmd_check(args: argparse.Namespace) -> int:
     return run_check(args.baseline, args.workers, args.out, args.resume)
 
 
+def _cmd_export(args: argparse.Namespace) -> int:
+    from lfd_bench.export import export_run
+
+    paths = export_run(args.run_dir, args.out, args.format, args.what, args.workers)
+    for path in paths:
+        print(f"wrote {path}")
+    return 0
+
+
 COMMANDS = {
     "list": _cmd_list,
     "demo": _cmd_demo,
@@ -552,6 +608,7 @@ COMMANDS = {
     "reproduce": _cmd_reproduce,
     "compare": _cmd_compare,
     "check": _cmd_check,
+    "export": _cmd_export,
 }
 
 

@@ -115,9 +115,7 @@ def _write_dataset(root: Path, episodes: list[Episode], stamp: dict[str, Any]) -
         all_action.append(ep.actions)
         all_t.append(t)
         episode_lines.append({"episode_index": k, "tasks": [ep.task], "length": n})
-        episode_info.append(
-            {"episode_index": k, "name": ep.name, "success": ep.success, **ep.info}
-        )
+        episode_info.append({"episode_index": k, "name": ep.name, "success": ep.success, **ep.info})
     features = {
         "observation.state": {
             "dtype": "float32",

@@ -77,8 +77,10 @@ def read_run(path: str | Path) -> RunFolder:
         raise InvalidArgumentError(f"{path} is not a run folder (no {RUN_FILE})") from None
     except (OSError, ValueError) as exc:
         raise InvalidArgumentError(f"{path}: unreadable {RUN_FILE} ({exc})") from None
-    if not isinstance(config, dict) or "seed" not in config or not (
-        "task" in config or "tasks" in config
+    if (
+        not isinstance(config, dict)
+        or "seed" not in config
+        or not ("task" in config or "tasks" in config)
     ):
         raise InvalidArgumentError(f"{path}: {RUN_FILE} is not a run configuration")
     records: list[TrialResult] = []
@@ -131,11 +133,11 @@ def run_demonstrations(run: RunFolder) -> list[tuple[Path, Demonstration]]:
 
 
 def demo_episodes(run: RunFolder) -> list[Episode]:
-    return [
-        demo_episode(demo, f"demonstration:{demo.task}#{p.stem.rsplit('.', 1)[-1]}",
-                     demo_header_versions(p))  # fmt: skip
-        for p, demo in run_demonstrations(run)
-    ]
+    out = []
+    for p, demo in run_demonstrations(run):
+        k = p.stem.rsplit(".", 1)[-1]  # <task>.<k>.npz
+        out.append(demo_episode(demo, f"demonstration:{demo.task}#{k}", demo_header_versions(p)))
+    return out
 
 
 # -- trials --------------------------------------------------------------------------------------
