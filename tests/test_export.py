@@ -263,3 +263,22 @@ def test_missing_library_is_one_line(run_dir, tmp_path, monkeypatch, capsys):
     monkeypatch.setitem(sys.modules, "h5py", None)
     argv = ["export", str(run_dir), "--format", "robomimic", "--out", str(tmp_path / "x.hdf5")]
     _one_line_exit_2(capsys, argv, "pip install lfd-bench[export]")
+
+
+def test_a_policy_run_exports_its_trials(tmp_path):
+    """A policy's run folder has no demonstrations or skills: its trials rerun through the env."""
+    from lfd_bench.envs.task_env import LfdTaskEnv
+
+    run = tmp_path / "policy"
+    argv = ["run", PICK, "--policy", "lfd_bench.envs.policies:hold_still", "--trials", "1"]
+    assert main([*argv, "--perception", "oracle", "--out", str(run)]) == 0
+    path = tmp_path / "policy.hdf5"
+    assert export_run(run, path, "robomimic", "both", quiet=True) == [path]  # "both": its trials
+    with h5py.File(path, "r") as f:
+        (name,) = list(f["data"])
+        g = f["data"][name]
+        info = json.loads(g.attrs["info"])
+        assert info["learner"] == "policy:lfd_bench.envs.policies:hold_still"
+        np.testing.assert_allclose(g["actions"][()], LfdTaskEnv(PICK).home_action[None].repeat(
+            g.attrs["num_samples"], 0))  # fmt: skip
+        assert g["rewards"][-1] == 0.0 and not g.attrs["success"]

@@ -60,6 +60,15 @@ def _raw_header(demo: Demonstration, versions: dict[str, Any]) -> dict[str, Any]
     }
 
 
+def _put(group: Any, name: str, data: np.ndarray) -> None:
+    """A dataset, gzip-compressed when it is large enough to gain (h5py reads it as any)."""
+    data = np.asarray(data)
+    if data.size >= 1024:
+        group.create_dataset(name, data=data, compression="gzip", compression_opts=4)
+    else:
+        group.create_dataset(name, data=data)
+
+
 def _write_episode(group: Any, ep: Episode) -> None:
     group.attrs["num_samples"] = ep.length
     group.attrs["lfd_bench_name"] = ep.name
@@ -71,13 +80,13 @@ def _write_episode(group: Any, ep: Episode) -> None:
     obs = group.create_group("obs")
     obs.attrs["keys"] = json.dumps({obs_key(n): n for n in ep.obs}, sort_keys=True)
     for name, values in ep.obs.items():
-        obs.create_dataset(obs_key(name), data=np.asarray(values, dtype=np.float64))
-    group.create_dataset("actions", data=np.asarray(ep.actions, dtype=np.float64))
+        _put(obs, obs_key(name), np.asarray(values, dtype=np.float64))
+    _put(group, "actions", np.asarray(ep.actions, dtype=np.float64))
     group.create_dataset("rewards", data=ep.rewards())
     group.create_dataset("dones", data=ep.dones())
     group.create_dataset("timestamps", data=np.asarray(ep.t, dtype=np.float64))
     if ep.states is not None:
-        group.create_dataset("states", data=np.asarray(ep.states, dtype=np.float64))
+        _put(group, "states", np.asarray(ep.states, dtype=np.float64))
     if ep.demo is not None:
         raw = group.create_group("lfd_bench")
         raw.attrs["header"] = json.dumps(_raw_header(ep.demo, ep.info.get("versions", {})))
@@ -86,8 +95,8 @@ def _write_episode(group: Any, ep: Episode) -> None:
             s = ep.demo.streams[name]
             g = streams.create_group(f"{i:03d}")
             g.attrs["name"] = name
-            g.create_dataset("t", data=np.asarray(s.t, dtype=np.float64))
-            g.create_dataset("x", data=np.asarray(s.x, dtype=np.float64))
+            _put(g, "t", np.asarray(s.t, dtype=np.float64))
+            _put(g, "x", np.asarray(s.x, dtype=np.float64))
 
 
 def _masks(episodes: list[Episode], names: list[str]) -> dict[str, list[str]]:

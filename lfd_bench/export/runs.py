@@ -154,12 +154,14 @@ def _specs(run: RunFolder) -> list[tuple[TrialSpec, TrialResult]]:
     )
     from lfd_bench.harness.policy import POLICY_PREFIX
     from lfd_bench.learners.base import fits_library, get_learner
+    from lfd_bench.suites import load
     from lfd_bench.tasks import get_task
 
-    files = _demo_files(run)
+    learners = sorted({r.learner for r in run.records if not r.learner.startswith(POLICY_PREFIX)})
     demos: dict[str, list[Demonstration]] = {t: [] for t in run.tasks}
-    for task_id, p in files:
-        demos[task_id].append(load_demonstration(p))
+    if learners:  # a policy learns from nothing: its run folder has no demonstrations
+        for task_id, p in _demo_files(run):
+            demos[task_id].append(load_demonstration(p))
     perception = run.config.get("perception")
     noise = float(run.config.get("position_noise") or 0.0)
     out: list[tuple[TrialSpec, TrialResult]] = []
@@ -169,8 +171,9 @@ def _specs(run: RunFolder) -> list[tuple[TrialSpec, TrialResult]]:
             raise InvalidArgumentError(f"{run.path}: a trial of {r.task}, not a task of this run")
         by_task.setdefault(r.task, []).append(r)
     suites = {get_task(t).suite for t in run.tasks}
+    for suite in suites:
+        load(suite)  # its predicates, learners and demonstrators
     libraries: dict[str, dict[str, Any]] = {}
-    learners = sorted({r.learner for r in run.records if not r.learner.startswith(POLICY_PREFIX)})
     for suite in sorted(suites):
         for name in learners:
             if fits_library(get_learner(name)):
@@ -187,10 +190,13 @@ def _specs(run: RunFolder) -> list[tuple[TrialSpec, TrialResult]]:
             skill = run.path / "skills" / f"{_safe(task_id)}.{name}.json"
             if not skill.is_file():
                 raise InvalidArgumentError(f"{run.path}: skill {skill.name} is missing")
-        prepared = prepare_task(
-            task, mine, run.seed, run.path, reuse=True, demos=demos[task_id], libraries=libraries
-        )
-        specs = trial_specs(prepared, count, run.seed, perception, noise)
+        specs = []
+        if mine:
+            prepared = prepare_task(
+                task, mine, run.seed, run.path, reuse=True, demos=demos[task_id],
+                libraries=libraries,
+            )  # fmt: skip
+            specs = trial_specs(prepared, count, run.seed, perception, noise)
         for label in sorted({r.learner for r in records if r.learner.startswith(POLICY_PREFIX)}):
             base = trial_specs(Prepared(task, [], {label: {}}), count, run.seed, perception, noise)
             specs += [dataclasses.replace(s, policy=label[len(POLICY_PREFIX) :]) for s in base]
@@ -397,8 +403,8 @@ def export_run(
 
     require("h5py" if fmt == "robomimic" else "pyarrow.parquet")  # before minutes of reruns
     episodes: list[Episode] = []
-    if what in ("demos", "both"):
-        episodes += demo_episodes(run)
+    if what == "demos" or (what == "both" and (run.path / "demos").is_dir()):
+        episodes += demo_episodes(run)  # a policy's run folder has none: "both" is its trials
     if what in ("trials", "both"):
         if not run.records:
             raise InvalidArgumentError(f"{run.path} holds no trial records ({TRIALS_FILE})")
