@@ -235,6 +235,9 @@ def test_bad_inputs(run_dir, tmp_path, capsys):
     _one_line_exit_2(capsys, ["export", str(run_dir), *fmt, "--out", str(out)], "not empty")
     assert [p.name for p in out.iterdir()] == ["keep.txt"] and (out / "keep.txt").read_text()
     _one_line_exit_2(capsys, ["export", str(run_dir), "--format", "csv", "--out", "x"], "csv")
+    (tmp_path / "empty").mkdir()
+    _one_line_exit_2(capsys, ["export", str(run_dir), *fmt, "--out", str(tmp_path / "empty")],
+                     "is a folder")  # fmt: skip
     damaged = tmp_path / "damaged"
     damaged.mkdir()
     shutil.copy(run_dir / "run.json", damaged)

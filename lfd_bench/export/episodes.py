@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 
 from lfd_bench.demo.record import Demonstration
+from lfd_bench.harness.results import json_safe
 
 __all__ = [
     "CONTROL_HZ",
@@ -132,6 +133,7 @@ def demo_episode(demo: Demonstration, name: str, versions: dict[str, Any] | None
         "demonstrator": demo.demonstrator,
         "demonstrator_version": demo.demonstrator_version,
         "failure": demo.meta.get("task_failure"),
+        "meta": json_safe(demo.meta),
         "versions": versions or {},
         "clock_hz": CONTROL_HZ,
         "resampling": "zero-order hold (last sample at or before each tick)",

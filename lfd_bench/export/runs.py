@@ -398,6 +398,8 @@ def export_run(
         raise InvalidArgumentError(f"unknown --what {what!r}; valid: {', '.join(WHAT)}")
     out = Path(out)
     check_free(out)
+    if fmt == "robomimic" and out.is_dir():
+        raise InvalidArgumentError(f"--out {out} is a folder; robomimic writes one .hdf5 file")
     run = read_run(run_dir)
     from lfd_bench.export._deps import require
 
