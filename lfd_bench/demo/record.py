@@ -166,7 +166,7 @@ def load_demonstration(path: str | Path) -> Demonstration:
         raise _fail(path, f"cannot read it ({type(exc).__name__}: {exc})") from None
     _check_shapes(path, streams)
     try:
-        return _demonstration(header, streams)
+        return demonstration_from(header, streams)
     except (TypeError, KeyError, ValueError, AttributeError) as exc:
         raise _fail(path, f"malformed header ({type(exc).__name__}: {exc})") from None
 
@@ -184,7 +184,9 @@ def _check_shapes(path: Path, streams: dict[str, Stream]) -> None:
             raise _fail(path, f"stream {name!r} must be (T, joints), got {s.x.shape}")
 
 
-def _demonstration(header: dict[str, Any], streams: dict[str, Stream]) -> Demonstration:
+def demonstration_from(header: dict[str, Any], streams: dict[str, Stream]) -> Demonstration:
+    """A demonstration from a validated header and its streams (the file reader's last step;
+    exporters that keep the raw record rebuild it with this too)."""
     events = tuple(
         Event(float(e["t"]), str(e["kind"]), {k: v for k, v in e.items() if k not in ("t", "kind")})
         for e in header["events"]

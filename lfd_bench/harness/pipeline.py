@@ -61,7 +61,9 @@ class Prepared:
         return self.demos[0]
 
 
-def _safe(task_id: str) -> str:
+def safe_name(task_id: str) -> str:
+    """A task id as a file name (``kinesthetic/pour-water-v1`` -> ``kinesthetic__pour-water-v1``):
+    how a run folder names its demonstrations and skills."""
     return task_id.replace("/", "__")
 
 
@@ -82,8 +84,9 @@ def record_demo(task: TaskSpec, seed: int) -> Demonstration:
     return get_demonstrator(task.demonstrator).record(scene_for(task.id), seed)
 
 
-def _demo_paths(task: TaskSpec, out_dir: Path) -> list[Path]:
-    return [out_dir / "demos" / f"{_safe(task.id)}.{k}.npz" for k in range(demo_count(task))]
+def demo_paths(task: TaskSpec, out_dir: Path) -> list[Path]:
+    """Where a run folder keeps a task's demonstrations (as many as its script records)."""
+    return [out_dir / "demos" / f"{safe_name(task.id)}.{k}.npz" for k in range(demo_count(task))]
 
 
 def _record_and_save(task_id: str, seed: int, path: str) -> str:
@@ -100,7 +103,7 @@ def record_demos(
     jobs = [
         (t.id, demo_seed(seed, k), path)
         for t in tasks
-        for k, path in enumerate(_demo_paths(t, out_dir))
+        for k, path in enumerate(demo_paths(t, out_dir))
     ]
     todo = [j for j in jobs if not (reuse and j[2].is_file())]
     bar = tqdm(total=len(jobs), initial=len(jobs) - len(todo), desc="demonstrations",
@@ -120,7 +123,7 @@ def record_demos(
         raise LfdBenchError("a worker process died while recording demonstrations") from None
     finally:
         bar.close()
-    return {t.id: [load_demonstration(p) for p in _demo_paths(t, out_dir)] for t in tasks}
+    return {t.id: [load_demonstration(p) for p in demo_paths(t, out_dir)] for t in tasks}
 
 
 def fit_libraries(
@@ -170,7 +173,7 @@ def prepare_task(
         libraries = fit_libraries(learners, task.suite, {task.id: demos}, out_dir, reuse)
     skills = {}
     for name in learners:
-        path = out_dir / "skills" / f"{_safe(task.id)}.{name}.json"
+        path = out_dir / "skills" / f"{safe_name(task.id)}.{name}.json"
         library = libraries.get(name)
         if reuse and path.is_file():
             skill = load_skill(path, name, task, library)
