@@ -31,6 +31,19 @@ EPILOG = """examples:
 """
 
 
+MATRIX_DESCRIPTION = """\
+lfd-bench list --matrix: every learner against every task. A learner declares
+what its fit reads of a demonstration ('needs': joint_trajectory, ee_poses,
+hand_poses ...) and which robots it drives; a task's demonstrator declares what
+it records. A cell is 'ok' where the demonstrator records every need and the
+learner drives the task's robot, 'n/a: needs ...' / 'n/a: drives only ...'
+otherwise, and 'try (undeclared)' for a plug-in learner that declares nothing
+(it is tried). Run the ok cells of a suite on the same trials with
+  lfd-bench compare SUITE --learners all [--trials N --split fresh --seed S]
+(n/a cells are skipped and listed).
+"""
+
+
 CHECK_DESCRIPTION = """\
 Rerun each suite's frozen paper split and compare it, trial by trial, with
 benchmarks/baselines/<suite>.json, which keeps every trial's index, seed,
@@ -142,8 +155,18 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
-    s = sub.add_parser("list", help="suites, tasks (versioned ids) and learners")
+    s = sub.add_parser(
+        "list",
+        help="suites, tasks (versioned ids) and learners; --matrix: which learner runs where",
+        description=MATRIX_DESCRIPTION,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     s.add_argument("--json", action="store_true", help="machine-readable output")
+    s.add_argument(
+        "--matrix",
+        action="store_true",
+        help="the learner x task table: 'ok' or 'n/a: needs ...' per cell",
+    )
 
     s = sub.add_parser("demo", help="record one scripted demonstration to a .npz file")
     s.add_argument("task", help="task id, e.g. kinesthetic/pick-place-block-v1")
@@ -224,7 +247,8 @@ def build_parser() -> argparse.ArgumentParser:
         "--learners",
         type=_names,
         required=True,
-        help="comma-separated learners, e.g. dmp,waypoint-replay",
+        help="comma-separated learners, e.g. dmp,waypoint-replay, or 'all' (every registered "
+        "learner); cells a learner cannot run are marked n/a (lfd-bench list --matrix)",
     )
     s.add_argument(
         "--trials", type=_int_at_least("--trials", 1), help="trials per task (default: the paper's)"
@@ -274,12 +298,86 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+def matrix_data() -> dict[str, Any]:
+    """Every learner against every task: the cells of ``lfd-bench list --matrix``."""
+    from lfd_bench.demo.demonstrators import demonstrator_names, get_demonstrator
+    from lfd_bench.learners.base import get_learner, learner_names
+    from lfd_bench.learners.capabilities import (
+        CAPABILITIES,
+        learner_needs,
+        learner_robots,
+        verdict,
+    )
+    from lfd_bench.tasks import registry
+
+    reg = registry()
+    learners = {n: get_learner(n) for n in learner_names()}
+    needs = {n: learner_needs(lrn) for n, lrn in learners.items()}
+    return {
+        "capabilities": CAPABILITIES,
+        "records": {
+            d: sorted(getattr(get_demonstrator(d), "records", ())) for d in demonstrator_names()
+        },
+        "needs": {n: None if v is None else sorted(v) for n, v in needs.items()},
+        "robots": {
+            n: None if (r := learner_robots(lrn)) is None else list(r)
+            for n, lrn in learners.items()
+        },
+        "tasks": {t: {"demonstrator": reg.get(t).demonstrator, "robot": reg.get(t).robot}
+                  for t in reg.ids()},  # fmt: skip
+        "cells": {
+            n: {t: verdict(lrn, reg.get(t)).to_dict() for t in reg.ids()}
+            for n, lrn in learners.items()
+        },
+    }
+
+
+def format_matrix(data: dict[str, Any]) -> str:
+    """The matrix as text: one row per task, one column per learner; each distinct n/a reason is
+    numbered once and listed below."""
+    learners = list(data["cells"])
+    reasons: list[str] = []
+    rows = []
+    for task in data["tasks"]:
+        row = [task]
+        for n in learners:
+            cell = data["cells"][n][task]["cell"]
+            if cell.startswith("n/a"):
+                if cell not in reasons:
+                    reasons.append(cell)
+                cell = f"n/a [{reasons.index(cell) + 1}]"
+            elif cell.startswith("try"):
+                cell = "try"
+            row.append(cell)
+        rows.append(row)
+    header = ["task", *learners]
+    widths = [max(len(r[i]) for r in [header, *rows]) for i in range(len(header))]
+    lines = ["  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)) for r in [header, *rows]]
+    lines.append("")
+    lines += [f"[{i + 1}] {r}" for i, r in enumerate(reasons)]
+    undeclared = [n for n, v in data["needs"].items() if v is None]
+    if undeclared:
+        lines.append(
+            f"try: {', '.join(undeclared)} declare no needs (third-party, undeclared): "
+            "unknown, tried on every task"
+        )
+    lines.append("")
+    lines.append("demonstrators record:")
+    for d, rec in data["records"].items():
+        lines.append(f"  {d}: {', '.join(rec) or '(nothing declared)'}")
+    return "\n".join(lines)
+
+
 def _cmd_list(args: argparse.Namespace) -> int:
     from lfd_bench.learners.base import learner_names
     from lfd_bench.suites import load_all
     from lfd_bench.tasks import registry
 
     suites = load_all()
+    if args.matrix:
+        matrix = matrix_data()
+        print(json.dumps(matrix, indent=2) if args.json else format_matrix(matrix))
+        return 0
     reg = registry()
     data = {
         "suites": {s: reg.ids(s) for s in suites},

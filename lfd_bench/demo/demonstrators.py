@@ -43,6 +43,11 @@ class Demonstrator:
     name: str = ""
     """The name task files give (``demonstrator = "..."``), and every demonstration's header."""
     version: int = 1
+    records: frozenset[str] = frozenset()
+    """What its demonstrations hold, in the vocabulary of
+    :data:`lfd_bench.learners.capabilities.CAPABILITIES` (``joint_trajectory``, ``hand_poses``
+    ...): a learner runs a task only where the demonstrator records everything the learner
+    ``needs``. Empty by default: a demonstrator that declares nothing satisfies no declared need."""
 
     def add_to_scene(self, arena: mjcf.RootElement, task: TaskSpec, robot: RobotSpec) -> None:
         """Add the person's bodies (mocap hands, welds) to a task's MJCF before it compiles."""

@@ -13,6 +13,14 @@ those of other run folders given with ``--reuse`` (from ``run``, ``reproduce`` o
 made by the same lfd-bench and simulator versions with the same seed and perception settings; a
 reused record must carry the very trial seed this run would give that trial, so nothing from
 another split or seed slips in.
+
+A learner that cannot run a task (:func:`~lfd_bench.learners.capabilities.verdict`: the task's
+demonstrator does not record what it needs, or it does not drive the task's robot) gets no trials
+there: the cell is "n/a: needs ..." in the table and in ``summary.json`` (``not_applicable``), and
+the rest of the comparison runs. ``--learners all`` takes every registered learner, so
+``lfd-bench compare SUITE --learners all`` runs that suite's column of ``lfd-bench list --matrix``.
+An undeclared (third-party) learner is tried; if its ``fit`` refuses the task's demonstrations,
+that cell becomes n/a with the learner's reason.
 """
 
 from __future__ import annotations
@@ -38,7 +46,10 @@ from lfd_bench.harness.results import TrialResult
 from lfd_bench.harness.runner import run_trials
 from lfd_bench.harness.store import RUN_FILE, SUMMARY_FILE, TRIALS_FILE, TrialStore
 from lfd_bench.harness.trial import TrialSpec
-from lfd_bench.learners.base import get_learner
+from lfd_bench.exceptions import LfdBenchError
+from lfd_bench.harness.pipeline import Prepared
+from lfd_bench.learners.base import get_learner, learner_names
+from lfd_bench.learners.capabilities import verdict
 from lfd_bench.suites import load, suite_names
 from lfd_bench.tasks import TaskSpec, get_task, registry
 from lfd_bench.versions import versions
@@ -115,6 +126,8 @@ def _pairs(
     out = []
     for a, b in itertools.combinations(learners, 2):
         keys = sorted(set(outcomes[a]) & set(outcomes[b]))
+        if not keys:  # one of them is n/a here: nothing is paired
+            continue
         xa = [outcomes[a][k] for k in keys]
         xb = [outcomes[b][k] for k in keys]
         test = mcnemar_exact(xa, xb)
@@ -138,10 +151,17 @@ def _pairs(
     return out
 
 
-def comparison(results: Sequence[TrialResult], learners: Sequence[str]) -> dict[str, Any]:
+def comparison(
+    results: Sequence[TrialResult],
+    learners: Sequence[str],
+    not_applicable: dict[str, dict[str, str]] | None = None,
+    tasks: Sequence[str] | None = None,
+) -> dict[str, Any]:
     """Per task and (over several tasks) in total: each learner's rate with its interval, and
-    every pair's test."""
-    tasks = sorted({r.task for r in results})
+    every pair's test (on the trials both ran). ``not_applicable``: ``{task: {learner: cell}}``
+    for the cells that were not run; such a learner's rate in that task says ``na``."""
+    na = not_applicable or {}
+    tasks = sorted(set(tasks or ()) | {r.task for r in results})
     blocks = []
     for scope in [*tasks, None] if len(tasks) > 1 else tasks:
         group = [r for r in results if scope is None or r.task == scope]
@@ -149,17 +169,29 @@ def comparison(results: Sequence[TrialResult], learners: Sequence[str]) -> dict[
             name: {(r.task, r.trial): r.success for r in group if r.learner == name}
             for name in learners
         }
+        rates = {n: _rate(list(outcomes[n].values())) for n in learners}
+        for n in learners:
+            cells = {na[t][n] for t in ([scope] if scope else tasks) if n in na.get(t, {})}
+            if cells and not rates[n]["trials"]:
+                rates[n]["na"] = sorted(cells)[0] if len(cells) == 1 else "n/a"
         blocks.append(
             {
                 "task": scope or "total",
-                "learners": {n: _rate(list(outcomes[n].values())) for n in learners},
+                "learners": rates,
                 "pairs": _pairs(learners, outcomes),
             }
         )
-    return {"learners": list(learners), "tasks": tasks, "blocks": blocks}
+    return {
+        "learners": list(learners),
+        "tasks": tasks,
+        "blocks": blocks,
+        "not_applicable": {t: dict(cells) for t, cells in na.items() if cells},
+    }
 
 
 def _fmt_rate(rate: dict[str, Any]) -> str:
+    if rate.get("na"):
+        return str(rate["na"])
     if not rate["trials"]:
         return "–"
     low, high = rate["wilson95"]
@@ -171,7 +203,10 @@ def format_comparison(result: dict[str, Any]) -> str:
     learners = result["learners"]
     names = [b["task"] for b in result["blocks"]]
     width = max(len(n) for n in names)
-    cols = [max(len(n), 22) for n in learners]
+    cols = [
+        max(len(n), 22, *(len(_fmt_rate(b["learners"][n])) for b in result["blocks"]))
+        for n in learners
+    ]
     lines = [
         "  ".join(["task".ljust(width)] + [n.ljust(w) for n, w in zip(learners, cols, strict=True)])
     ]
@@ -180,6 +215,13 @@ def format_comparison(result: dict[str, Any]) -> str:
             _fmt_rate(block["learners"][n]).ljust(w) for n, w in zip(learners, cols, strict=True)
         ]
         lines.append("  ".join([block["task"].ljust(width), *cells]))
+    na = result.get("not_applicable") or {}
+    if na:
+        lines.append("")
+        lines.append("not run (n/a):")
+        for task, cells in sorted(na.items()):
+            for learner, cell in cells.items():
+                lines.append(f"  {task}  {learner}: {cell}")
     lines.append("")
     lines.append("paired (same trials): A − B success rate [95 % Newcombe], exact McNemar p")
     for block in result["blocks"]:
@@ -258,12 +300,23 @@ def compare_learners(
     address: str | None = None,
 ) -> dict[str, Any]:
     """Run (or reuse) every learner on the same trials of a task or suite and compare them."""
+    if list(learners) == ["all"]:
+        learners = learner_names()
     learners = list(dict.fromkeys(learners))
     if len(learners) < 2:
         raise InvalidArgumentError("--learners needs at least two different learners")
-    for name in learners:
-        get_learner(name)
+    made = {name: get_learner(name) for name in learners}
     suite, tasks = resolve_tasks(target)
+    verdicts = {(t.id, n): verdict(made[n], t) for t in tasks for n in learners}
+    na: dict[str, dict[str, str]] = {t.id: {} for t in tasks}
+    for (task_id, name), v in verdicts.items():
+        if not v.runs:
+            na[task_id][name] = v.cell()
+    if all(na[t.id].keys() == set(learners) for t in tasks):
+        raise InvalidArgumentError(
+            f"none of {', '.join(learners)} can run {target}: "
+            + "; ".join(f"{n} {verdicts[(tasks[0].id, n)].cell()}" for n in learners)
+        )
     from lfd_bench.suites import get_suite
 
     master = resolve_seed(get_suite(suite), split, seed)
@@ -284,13 +337,28 @@ def compare_learners(
     for path in (out_dir / "demos", out_dir / "skills"):
         path.mkdir(parents=True, exist_ok=True)
     demos = record_demos(tasks, master, out_dir, workers, resume, quiet)
-    libraries = fit_libraries(learners, suite, demos, out_dir, resume)
-    prepared = [
-        prepare_task(
-            t, learners, master, out_dir, reuse=resume, demos=demos[t.id], libraries=libraries
-        )  # fmt: skip
-        for t in tasks
-    ]
+    somewhere = [n for n in learners if any(verdicts[(t.id, n)].runs for t in tasks)]
+    libraries = fit_libraries(somewhere, suite, demos, out_dir, resume)
+    prepared = []
+    for t in tasks:
+        skills: dict[str, dict[str, Any]] = {}
+        for name in learners:
+            v = verdicts[(t.id, name)]
+            if not v.runs:
+                continue
+            try:
+                p = prepare_task(
+                    t, [name], master, out_dir, reuse=resume, demos=demos[t.id],
+                    libraries=libraries,
+                )  # fmt: skip
+            except LfdBenchError as exc:
+                if v.status != "try":
+                    raise
+                na[t.id][name] = f"n/a: undeclared, fit failed ({exc})"
+                continue
+            skills.update(p.skills)
+        used = {n: lib for n, lib in libraries.items() if n in skills}
+        prepared.append(Prepared(t, demos[t.id], skills, used))
     specs = [
         s
         for p in prepared
@@ -303,7 +371,8 @@ def compare_learners(
         specs, store, workers, f"compare {target}", quiet, executor=executor, address=address
     )
     summary = make_summary(master, split, summary_rows(prepared, results), results, suite)
-    summary["comparison"] = comparison(results, learners)
+    summary["comparison"] = comparison(results, learners, na, [t.id for t in tasks])
+    summary["not_applicable"] = summary["comparison"]["not_applicable"]
     summary["comparison"]["reused_trials"] = adopted
     store.write_summary(summary)
     return summary

@@ -24,6 +24,7 @@ import numpy as np
 from lfd_bench.demo.record import Demonstration
 from lfd_bench.exceptions import InvalidDemoFileError, UnknownNameError
 from lfd_bench.geometry import Pose
+from lfd_bench.learners import capabilities as caps
 from lfd_bench.learners.base import PlanningContext, register
 from lfd_bench.learners.movement_primitive import DiscreteDMP, DMPConfig
 from lfd_bench.learners.taught_steps import (
@@ -149,6 +150,16 @@ class DMPLearner:
     """Fits the paper's joint-space DMP skill library from kinesthetic demonstrations."""
 
     name = "dmp"
+    needs = frozenset(
+        {
+            caps.JOINT_TRAJECTORY,  # every span's joints become a DMP
+            caps.EE_POSES,  # the TCP at a span's end, relative to its target object
+            caps.TAUGHT_SEGMENTS,
+            caps.GRIPPER_EVENTS,
+            caps.OBJECT_POSES,  # where the target stood when the person began
+        }
+    )
+    robots = None  # joint space: the demonstration's robot is the task's
 
     def __init__(self, config: DMPConfig | None = None) -> None:
         self.config = config or DMPConfig()
@@ -174,6 +185,11 @@ class DMPLearner:
             t, q = (first.t, first.q) if len(spans) == 1 else _average_spans(spans)
             rel = None
             if first.target is not None:
+                if first.target_pose is None:
+                    raise InvalidDemoFileError(
+                        f"{task.id}: sub-skill {first.subskill!r} ends at {first.target!r}, but "
+                        f"the demonstration has no pose of it (object/{first.target}/pose)"
+                    )
                 obj = task.object(first.target)
                 rel = relative_pose(
                     demo_frame(obj, first.target_pose), Pose.from_array(first.tcp[-1])

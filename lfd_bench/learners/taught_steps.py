@@ -34,7 +34,8 @@ class MotionStep:
     tcp: np.ndarray
     """(N, 7) TCP poses."""
     target_pose: Pose | None
-    """Where the reference object was when the person began (what the camera saw)."""
+    """Where the reference object was when the person began (what the camera saw); None when
+    the demonstration has no pose of it (learners that re-target on it refuse such a step)."""
 
 
 @dataclass(frozen=True)
@@ -72,9 +73,8 @@ def taught_steps(demo: Demonstration, task: TaskSpec) -> list[TaughtStep]:
                 )
             target = open_start.info.get("target")
             target_pose = None
-            if target is not None:
-                stream = demo.stream(f"object/{target}/pose")
-                target_pose = Pose.from_array(stream.x[0])
+            if target is not None and f"object/{target}/pose" in demo.streams:
+                target_pose = Pose.from_array(demo.streams[f"object/{target}/pose"].x[0])
             steps.append(
                 MotionStep(
                     subskill=str(open_start.info.get("subskill")),

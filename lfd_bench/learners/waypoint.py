@@ -19,6 +19,7 @@ import numpy as np
 from lfd_bench.demo.record import Demonstration
 from lfd_bench.exceptions import InvalidDemoFileError
 from lfd_bench.geometry import Pose
+from lfd_bench.learners import capabilities as caps
 from lfd_bench.learners.base import PlanningContext, register
 from lfd_bench.learners.taught_steps import (
     GRIPPER_POSTURES,
@@ -82,6 +83,15 @@ class WaypointProgram:
 @register("waypoint-replay")
 class WaypointReplayLearner:
     name = "waypoint-replay"
+    needs = frozenset(
+        {
+            caps.JOINT_TRAJECTORY,  # the stored key poses
+            caps.EE_POSES,  # where the TCP rested (speed below 1 cm/s)
+            caps.TAUGHT_SEGMENTS,
+            caps.GRIPPER_EVENTS,
+        }
+    )
+    robots = None  # joint space: the demonstration's robot is the task's
 
     def fit(self, demos: Sequence[Demonstration], task: TaskSpec) -> WaypointProgram:
         if not demos:

@@ -40,6 +40,7 @@ from scipy.spatial.transform import Rotation
 from lfd_bench._resources import data_dir
 from lfd_bench.demo.demonstrators import Demonstrator, register_demonstrator
 from lfd_bench.demo.record import Demonstration, Stream
+from lfd_bench.learners import capabilities as caps
 from lfd_bench.sim.motion import minimum_jerk
 from lfd_bench.suites.keyframe import mocap
 from lfd_bench.suites.keyframe.person import (
@@ -397,6 +398,13 @@ class MotionCapturePerson(Demonstrator):
 
     name = DEMONSTRATOR
     version = 1
+    records = frozenset(
+        {
+            caps.MOCAP_MARKERS,  # marker/<name>
+            caps.EE_POSES,  # ee/<arm>: the person's hands fitted to their markers
+            caps.FINGER_SIGNALS,  # finger_angle/<arm>, jaw/<arm>
+        }
+    )
 
     def count(self, task: TaskSpec) -> int:
         return load_mocap_script(script_path(task.script_id)).demonstrations

@@ -23,6 +23,7 @@ from lfd_bench.demo.demonstrators import Demonstrator, register_demonstrator
 from lfd_bench.demo.record import Demonstration, Stream
 from lfd_bench.demo.script import DemoScript, ScriptStep, ViaPoint, script_for
 from lfd_bench.evaluation.success import evaluate_success
+from lfd_bench.learners import capabilities as caps
 from lfd_bench.geometry import Pose, object_frames, rotation_angle
 from lfd_bench.perception.localize import get_perception
 from lfd_bench.sim.executor import SETTLE_S
@@ -207,6 +208,15 @@ class KinestheticTeacher(Demonstrator):
 
     name = DEMONSTRATOR
     version = 1
+    records = frozenset(
+        {
+            caps.JOINT_TRAJECTORY,  # robot/qpos: the arm the person pulls
+            caps.EE_POSES,  # robot/tcp_pose
+            caps.TAUGHT_SEGMENTS,  # Start Demo ... End Demo with the sub-skill and its target
+            caps.GRIPPER_EVENTS,  # Open / Close Gripper buttons
+            caps.OBJECT_POSES,  # object/<n>/pose: the camera's one view before teaching
+        }
+    )
 
     def add_to_scene(self, arena: mjcf.RootElement, task: TaskSpec, robot: RobotSpec) -> None:
         """A mocap body that pulls the gripper base through a soft weld (inactive outside

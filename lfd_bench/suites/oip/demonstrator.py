@@ -25,6 +25,7 @@ from scipy.spatial.transform import Rotation
 
 from lfd_bench.demo.demonstrators import Demonstrator, register_demonstrator
 from lfd_bench.demo.record import Demonstration, Event, Stream
+from lfd_bench.learners import capabilities as caps
 from lfd_bench.demo.script import ViaPoint
 from lfd_bench.evaluation.success import evaluate_success
 from lfd_bench.geometry import Pose
@@ -454,6 +455,15 @@ class ObservedPerson(Demonstrator):
     hand and object streams, never the person's true motion."""
 
     name = DEMONSTRATOR
+    records = frozenset(
+        {
+            caps.HAND_POSES,  # wrist/<side>
+            caps.HAND_CONTACT,  # hand_points/<side>/<n>, hand_min_dist/<side>/<n>
+            caps.GRASP_EVENTS,  # grip / release events (ground truth of the filmed person)
+            caps.OBJECT_POSES,  # object/<n> from the first frame
+            caps.OBJECT_TRACKS,  # object/<n> and corrected/<n> on every frame, object_extents
+        }
+    )
     version = 1
 
     def add_to_scene(self, arena: mjcf.RootElement, task: TaskSpec, robot: RobotSpec) -> None:

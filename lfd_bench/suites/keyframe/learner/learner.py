@@ -55,6 +55,7 @@ from scipy.spatial.transform import Rotation
 from lfd_bench.demo.record import Demonstration
 from lfd_bench.exceptions import InvalidDemoFileError, PlanningError
 from lfd_bench.geometry import Pose
+from lfd_bench.learners import capabilities as caps
 from lfd_bench.learners.base import PlanningContext, register
 from lfd_bench.planning.ik import SiteIK
 from lfd_bench.planning.plan import ArmSegment, HandSegment, Plan, Segment
@@ -118,6 +119,19 @@ GMM_K = range(2, 7)
 """K by BIC over this range: a segment of a minimum-jerk stroke through S, M, E needs a few
 Gaussians; more only fit the demonstrators' tremor."""
 PROGRESS_POINTS = 51
+from lfd_bench.suites.keyframe.robot import ROBOT_NAME, SORTING_ROBOT_NAME
+
+MOCAP_NEEDS = frozenset(
+    {
+        caps.EE_POSES,  # ee/<arm>: the hands' poses, cut at the keyframes
+        caps.FINGER_SIGNALS,  # finger_angle/<arm> (keyframe gesture), jaw/<arm> (grasps)
+        caps.MOCAP_MARKERS,  # the hand markers the signals come from (gaps checked)
+    }
+)
+"""What both keyframe learners read of a demonstration."""
+KEYFRAME_ROBOTS = (ROBOT_NAME, SORTING_ROBOT_NAME)
+"""The robots their planner drives: two 6-joint arms named left and right, Table 1's "get ready"
+pose, and the palm tray (``tray_centre``)."""
 
 
 def _mean_quat(quats: Sequence[np.ndarray]) -> np.ndarray:
@@ -507,6 +521,8 @@ class GmmPrimitivesLearner:
     """Keyframe-segmented GMM/GMR action primitives (Cui et al. 2024)."""
 
     name = "gmm-primitives"
+    needs = MOCAP_NEEDS
+    robots = KEYFRAME_ROBOTS
 
     def fit_library(
         self, demos_by_task: dict[str, Sequence[Demonstration]], tasks: Sequence[TaskSpec]

@@ -29,6 +29,8 @@ from lfd_bench.exceptions import InvalidDemoFileError
 from lfd_bench.learners.base import register
 from lfd_bench.sim.placement import demo_placement
 from lfd_bench.suites.keyframe.learner.learner import (
+    KEYFRAME_ROBOTS,
+    MOCAP_NEEDS,
     HOLD_MM,
     PROGRESS_POINTS,
     GmmPrimitivesSkill,
@@ -138,6 +140,8 @@ class SegmentReplayLearner:
     library (the ablation of Cui et al. 2024's §4.5 matching)."""
 
     name = LEARNER
+    needs = MOCAP_NEEDS
+    robots = KEYFRAME_ROBOTS
 
     def fit(self, demos: Sequence[Demonstration], task: Any) -> SegmentReplaySkill:
         if not demos:

@@ -20,6 +20,7 @@ from lfd_bench.exceptions import InvalidDemoFileError, PlanningError
 from lfd_bench.geometry import Pose
 from lfd_bench.learners.base import PlanningContext, register
 from lfd_bench.planning.plan import Plan
+from lfd_bench.learners import capabilities as caps
 from lfd_bench.sim.robots import get_robot
 from lfd_bench.suites.oip.learner.program import Program, pose_from_list, pose_to_list
 from lfd_bench.suites.oip.learner.synthesis import ARMS, ObservedDemo, synthesize
@@ -93,6 +94,14 @@ class OipLearner:
     """Program synthesis from one observed demonstration (Huang, Fox & Cakmak)."""
 
     name = "oip"
+    needs = frozenset(
+        {
+            caps.HAND_POSES,  # wrist/<side>: where each hand went
+            caps.HAND_CONTACT,  # hand_points/, hand_min_dist/: which hand held what
+            caps.OBJECT_TRACKS,  # object/<n>, corrected/<n> on every frame, object_extents
+        }
+    )
+    robots = ("pr2",)  # the transfer plans two arms named left and right; built for the PR2
 
     def fit(self, demos: Sequence[Demonstration], task: TaskSpec) -> OipSkill:
         if len(demos) != 1:
