@@ -311,8 +311,20 @@ def matrix_data() -> dict[str, Any]:
     from lfd_bench.tasks import registry
 
     reg = registry()
-    learners = {n: get_learner(n) for n in learner_names()}
+    learners: dict[str, Any] = {}
+    broken: dict[str, str] = {}
+    for n in learner_names():
+        try:
+            learners[n] = get_learner(n)
+        except LfdBenchError as exc:  # a plug-in whose package or dependency is missing
+            broken[n] = f"n/a: the learner does not load ({exc})"
     needs = {n: learner_needs(lrn) for n, lrn in learners.items()}
+    cells = {
+        n: {t: verdict(lrn, reg.get(t)).to_dict() for t in reg.ids()} for n, lrn in learners.items()
+    }
+    for n, cell in broken.items():
+        cells[n] = {t: {"status": "n/a", "cell": cell, "reason": cell[5:]} for t in reg.ids()}
+        needs[n] = None
     return {
         "capabilities": CAPABILITIES,
         "records": {
@@ -323,12 +335,11 @@ def matrix_data() -> dict[str, Any]:
             n: None if (r := learner_robots(lrn)) is None else list(r)
             for n, lrn in learners.items()
         },
-        "tasks": {t: {"demonstrator": reg.get(t).demonstrator, "robot": reg.get(t).robot}
-                  for t in reg.ids()},  # fmt: skip
-        "cells": {
-            n: {t: verdict(lrn, reg.get(t)).to_dict() for t in reg.ids()}
-            for n, lrn in learners.items()
-        },
+        "tasks": {
+            t: {"demonstrator": reg.get(t).demonstrator, "robot": reg.get(t).robot}
+            for t in reg.ids()
+        },  # fmt: skip
+        "cells": dict(sorted(cells.items())),
     }
 
 
@@ -355,7 +366,9 @@ def format_matrix(data: dict[str, Any]) -> str:
     lines = ["  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)) for r in [header, *rows]]
     lines.append("")
     lines += [f"[{i + 1}] {r}" for i, r in enumerate(reasons)]
-    undeclared = [n for n, v in data["needs"].items() if v is None]
+    undeclared = [
+        n for n, cells in data["cells"].items() if any(c["status"] == "try" for c in cells.values())
+    ]
     if undeclared:
         lines.append(
             f"try: {', '.join(undeclared)} declare no needs (third-party, undeclared): "

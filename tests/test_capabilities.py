@@ -8,13 +8,13 @@ from dataclasses import replace
 import pytest
 
 from lfd_bench.cli import main
+from lfd_bench.demo.script import script_for
 from lfd_bench.exceptions import InvalidDemoFileError
 from lfd_bench.harness.compare import compare_learners, format_comparison
 from lfd_bench.learners.base import get_learner
 from lfd_bench.learners.capabilities import CAPABILITIES, can_run, check_names, verdict
 from lfd_bench.sim.scene import Scene
 from lfd_bench.suites.kinesthetic.demonstrator import record_demonstration
-from lfd_bench.demo.script import script_for
 from lfd_bench.tasks import get_task
 
 PICK = "kinesthetic/pick-place-block-v1"

@@ -32,8 +32,9 @@ from pathlib import Path
 from typing import Any
 
 from lfd_bench.evaluation.stats import mcnemar_exact, paired_difference_interval, wilson_interval
-from lfd_bench.exceptions import InvalidArgumentError
+from lfd_bench.exceptions import InvalidArgumentError, LfdBenchError
 from lfd_bench.harness.pipeline import (
+    Prepared,
     fit_libraries,
     make_summary,
     prepare_task,
@@ -46,8 +47,6 @@ from lfd_bench.harness.results import TrialResult
 from lfd_bench.harness.runner import run_trials
 from lfd_bench.harness.store import RUN_FILE, SUMMARY_FILE, TRIALS_FILE, TrialStore
 from lfd_bench.harness.trial import TrialSpec
-from lfd_bench.exceptions import LfdBenchError
-from lfd_bench.harness.pipeline import Prepared
 from lfd_bench.learners.base import get_learner, learner_names
 from lfd_bench.learners.capabilities import verdict
 from lfd_bench.suites import load, suite_names
@@ -300,19 +299,28 @@ def compare_learners(
     address: str | None = None,
 ) -> dict[str, Any]:
     """Run (or reuse) every learner on the same trials of a task or suite and compare them."""
-    if list(learners) == ["all"]:
+    every = list(learners) == ["all"]
+    if every:
         learners = learner_names()
     learners = list(dict.fromkeys(learners))
     if len(learners) < 2:
         raise InvalidArgumentError("--learners needs at least two different learners")
-    made = {name: get_learner(name) for name in learners}
+    made, broken = {}, {}
+    for name in learners:
+        try:
+            made[name] = get_learner(name)
+        except LfdBenchError as exc:
+            if not every:  # a learner asked for by name must load
+                raise
+            broken[name] = f"n/a: the learner does not load ({exc})"
+    learners = [n for n in learners if n in made]
     suite, tasks = resolve_tasks(target)
     verdicts = {(t.id, n): verdict(made[n], t) for t in tasks for n in learners}
-    na: dict[str, dict[str, str]] = {t.id: {} for t in tasks}
+    na: dict[str, dict[str, str]] = {t.id: dict(broken) for t in tasks}
     for (task_id, name), v in verdicts.items():
         if not v.runs:
             na[task_id][name] = v.cell()
-    if all(na[t.id].keys() == set(learners) for t in tasks):
+    if all(set(learners) <= na[t.id].keys() for t in tasks):
         raise InvalidArgumentError(
             f"none of {', '.join(learners)} can run {target}: "
             + "; ".join(f"{n} {verdicts[(tasks[0].id, n)].cell()}" for n in learners)

@@ -63,8 +63,8 @@ CAPABILITIES: dict[str, str] = {
     HAND_CONTACT: "per-frame hand-object contact evidence (depth points near each hand, distances)",
     GRASP_EVENTS: "when a person's hand gripped and released which object",
     MOCAP_MARKERS: "motion-capture marker positions (with gaps)",
-    FINGER_SIGNALS: "the demonstrator's finger signals: the keyframe gesture's finger angle and the "
-    "thumb-index (jaw) distance",
+    FINGER_SIGNALS: "the demonstrator's finger signals: the keyframe gesture's finger angle "
+    "and the thumb-index (jaw) distance",
     GLOVE: "a data glove's finger joint angles",
     FINGERTIP_FORCES: "fingertip force sensors",
 }
@@ -118,7 +118,8 @@ class Verdict:
         if self.missing:
             need = f"needs {', '.join(self.missing)}"
             if detail:
-                need += f" (the demonstrator records {', '.join(self.records) or 'nothing declared'})"
+                has = ", ".join(self.records) or "nothing declared"
+                need += f" (the demonstrator records {has})"
             parts.append(need)
         if self.robots is not None:
             parts.append(f"drives only {', '.join(self.robots)}")

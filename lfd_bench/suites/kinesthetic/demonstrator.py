@@ -23,8 +23,8 @@ from lfd_bench.demo.demonstrators import Demonstrator, register_demonstrator
 from lfd_bench.demo.record import Demonstration, Stream
 from lfd_bench.demo.script import DemoScript, ScriptStep, ViaPoint, script_for
 from lfd_bench.evaluation.success import evaluate_success
-from lfd_bench.learners import capabilities as caps
 from lfd_bench.geometry import Pose, object_frames, rotation_angle
+from lfd_bench.learners import capabilities as caps
 from lfd_bench.perception.localize import get_perception
 from lfd_bench.sim.executor import SETTLE_S
 from lfd_bench.sim.motion import minimum_jerk, slerp

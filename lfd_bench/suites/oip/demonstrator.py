@@ -25,10 +25,10 @@ from scipy.spatial.transform import Rotation
 
 from lfd_bench.demo.demonstrators import Demonstrator, register_demonstrator
 from lfd_bench.demo.record import Demonstration, Event, Stream
-from lfd_bench.learners import capabilities as caps
 from lfd_bench.demo.script import ViaPoint
 from lfd_bench.evaluation.success import evaluate_success
 from lfd_bench.geometry import Pose
+from lfd_bench.learners import capabilities as caps
 from lfd_bench.perception.boxes import boxes_of
 from lfd_bench.perception.depth import depth_to_points
 from lfd_bench.perception.tracking import (

@@ -34,6 +34,9 @@ from functools import partial
 from typing import Any
 
 import numpy as np
+from movement_primitives.dmp import DMP
+from movement_primitives.promp import ProMP
+
 from lfd_bench.demo.record import Demonstration
 from lfd_bench.exceptions import InvalidDemoFileError, UnknownNameError
 from lfd_bench.geometry import Pose
@@ -42,8 +45,6 @@ from lfd_bench.learners.taught_steps import GRIPPER_POSTURES, GripperStep, Motio
 from lfd_bench.planning.goals import demo_frame, joint_goal, relative_pose
 from lfd_bench.planning.plan import ArmSegment, HandSegment, Plan, Segment, chain
 from lfd_bench.tasks import TaskSpec
-from movement_primitives.dmp import DMP
-from movement_primitives.promp import ProMP
 
 __all__ = ["MpDmpLearner", "MpProMPLearner", "MpDMPPrimitive", "MpProMPPrimitive"]
 

@@ -70,6 +70,7 @@ from lfd_bench.suites.keyframe.learner.library import PrimitiveLibrary, fit_from
 from lfd_bench.suites.keyframe.learner.matching import Template
 from lfd_bench.suites.keyframe.learner.segmentation import ARMS, ArmRecording, arm_recording
 from lfd_bench.suites.keyframe.learner.skill import JawCommand, Primitive
+from lfd_bench.suites.keyframe.robot import ROBOT_NAME, SORTING_ROBOT_NAME
 from lfd_bench.tasks import TaskSpec
 
 PVT_S = 0.25
@@ -119,7 +120,6 @@ GMM_K = range(2, 7)
 """K by BIC over this range: a segment of a minimum-jerk stroke through S, M, E needs a few
 Gaussians; more only fit the demonstrators' tremor."""
 PROGRESS_POINTS = 51
-from lfd_bench.suites.keyframe.robot import ROBOT_NAME, SORTING_ROBOT_NAME
 
 MOCAP_NEEDS = frozenset(
     {

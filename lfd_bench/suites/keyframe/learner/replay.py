@@ -29,9 +29,9 @@ from lfd_bench.exceptions import InvalidDemoFileError
 from lfd_bench.learners.base import register
 from lfd_bench.sim.placement import demo_placement
 from lfd_bench.suites.keyframe.learner.learner import (
+    HOLD_MM,
     KEYFRAME_ROBOTS,
     MOCAP_NEEDS,
-    HOLD_MM,
     PROGRESS_POINTS,
     GmmPrimitivesSkill,
     _bind_grasps,

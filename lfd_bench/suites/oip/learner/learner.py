@@ -18,9 +18,9 @@ import numpy as np
 from lfd_bench.demo.record import Demonstration
 from lfd_bench.exceptions import InvalidDemoFileError, PlanningError
 from lfd_bench.geometry import Pose
+from lfd_bench.learners import capabilities as caps
 from lfd_bench.learners.base import PlanningContext, register
 from lfd_bench.planning.plan import Plan
-from lfd_bench.learners import capabilities as caps
 from lfd_bench.sim.robots import get_robot
 from lfd_bench.suites.oip.learner.program import Program, pose_from_list, pose_to_list
 from lfd_bench.suites.oip.learner.synthesis import ARMS, ObservedDemo, synthesize
