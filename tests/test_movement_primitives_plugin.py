@@ -118,10 +118,10 @@ def test_when_the_goal_moves_movement_primitives_dmp_reshapes_differently():
     dev_promp = _peak_deviation(t, q, tr, yp, moved)
     assert np.abs(yp[0] - q[0]).max() < 1e-3 and np.abs(yp[-1] - moved).max() < 1e-3
     # measured: ours 0.021 rad (its reproduction error), movement_primitives' DMP 0.19 rad,
-    # the conditioned ProMP 0.17 rad (conditioning adds a smooth offset, it does not stretch)
+    # the conditioned ProMP 0.099 rad (conditioning adds a smooth offset, it does not stretch)
     assert dev_ours < 0.03
     assert dev_theirs > 0.1 and dev_theirs > 5 * dev_ours
-    assert dev_promp > 0.1
+    assert dev_promp > 0.05
 
 
 def test_skills_round_trip_through_json():
@@ -134,3 +134,19 @@ def test_skills_round_trip_through_json():
         a = prim.rollout(step.q[0], moved, 0.002)[1]
         b = back.rollout(step.q[0], moved, 0.002)[1]
         assert np.allclose(a, b)
+
+
+def test_a_promp_conditioned_on_a_shifted_start_and_goal_shifts_the_whole_path():
+    """A span that returns where it began (a pour) started elsewhere keeps its shape there: the
+    prior's shift term carries the offset through the middle instead of letting the path sag back
+    to the demonstrated joints (where the glass was taught)."""
+    from lfd_bench_movement_primitives.learners import MpProMPPrimitive
+
+    t = np.linspace(0.0, 3.0, 376)
+    bump = np.sin(np.pi * t / t[-1]) ** 2
+    q = np.stack([0.8 * bump, 0.3 * bump, -0.5 * bump], axis=1) + [0.1, -1.0, 0.5]
+    prim = MpProMPPrimitive.fit([MotionStep("pour", None, t, q, np.zeros((len(t), 7)), None)])
+    shift = np.array([0.3, -0.2, 0.25])
+    t_roll, y = prim.rollout(q[0] + shift, q[-1] + shift, 0.002)
+    y = np.stack([np.interp(t, t_roll, y[:, j]) for j in range(3)], axis=1)
+    assert np.abs(y - (q + shift)).max() < 0.05  # measured 0.023 rad

@@ -18,10 +18,10 @@ The primitives:
   comparable to it, which stretches the shape with the goal).
 * ``mp-promp``: :class:`movement_primitives.promp.ProMP`; its weight mean from the span's joints
   (by ``ProMP.weights``, time normalised), its weight covariance the span-to-span covariance when
-  several demonstrations teach the span (``ProMP.imitate``) plus a smooth prior (squared
-  exponential over the basis centres, per joint), so that a single demonstration can still be
-  conditioned. At run time the distribution is conditioned on the start joints (t = 0) and the goal
-  joints (t = 1) with ``condition_position`` and the mean trajectory is executed.
+  several demonstrations teach the span plus a prior (per joint: a shift of the whole path and
+  a smooth bend, squared exponential over the basis centres), so that a single demonstration can
+  still be conditioned. At run time the distribution is conditioned on the start joints (t = 0)
+  and the goal joints (t = 1) with ``condition_position`` and the mean trajectory is executed.
 
 Weights are saved as JSON lists (never pickle).
 """
@@ -140,18 +140,26 @@ class MpDMPPrimitive:
         )
 
 
+PRIOR_OFFSET_STD = 1.0
+"""Prior standard deviation (rad) of a shift of a joint's whole path (every weight of the joint
+moved together: the normalised basis functions sum to one, so that is a constant offset)."""
 PRIOR_STD = 0.5
-"""Prior standard deviation of a ProMP weight (rad): how far conditioning may move it."""
+"""Prior standard deviation of a ProMP weight (rad) about that shift: how far conditioning may
+bend the path."""
 PRIOR_LENGTH = 0.25
-"""Correlation length of the prior over the basis centres (normalised time): conditioning the
+"""Correlation length of the bending over the basis centres (normalised time): conditioning the
 end spreads the change smoothly over the last quarter or so of the motion, not onto one basis."""
 CONDITION_STD = 1e-4
 """Standard deviation (rad) of the start and goal the ProMP is conditioned on."""
 
 
 def _prior(n_dims: int, n_weights: int) -> np.ndarray:
+    """Shift plus smooth bend, per joint. Without the shift term a path conditioned on a moved
+    start and an equally moved goal (a pour that begins wherever the bottle was carried) sags
+    back to the demonstrated joints in its middle: it pours where the glass was taught."""
     c = np.linspace(0.0, 1.0, n_weights)
     k = PRIOR_STD**2 * np.exp(-((c[:, None] - c[None, :]) ** 2) / (2 * PRIOR_LENGTH**2))
+    k += PRIOR_OFFSET_STD**2
     return np.kron(np.eye(n_dims), k)  # ProMP weights are ordered joint by joint
 
 
