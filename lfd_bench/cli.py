@@ -82,7 +82,10 @@ and compare.png (rates with intervals, pairwise p-values). Trials already on
 disk are not rerun: --resume continues this folder, --reuse RUN_DIR takes the
 matching trials of an earlier run/reproduce/compare folder made by the same
 lfd-bench version with the same seed and perception (each reused record must
-carry the trial seed this run gives that trial).
+carry the trial seed this run gives that trial). A learner that cannot run a
+task (lfd-bench list --matrix: its needs are not recorded there, or it does not
+drive the task's robot) gets no trials there; its cells say n/a, with the
+reason listed, and the rest runs. --learners all: every registered learner.
 """
 
 
@@ -673,7 +676,8 @@ def _cmd_compare(args: argparse.Namespace) -> int:
     )
     if args.json:
         atomic_write_json(args.json, summary)
-    print(f"\n{args.target}: {', '.join(args.learners)} on the same trials "
+    ran = summary["comparison"]["learners"]
+    print(f"\n{args.target}: {', '.join(ran)} on the same trials "
           f"({args.split} split, seed {seed})")  # fmt: skip
     print(format_comparison(summary["comparison"]))
     figure = write_figure(summary["comparison"], out / FIGURE_FILE)

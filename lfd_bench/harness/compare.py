@@ -189,8 +189,8 @@ def comparison(
 
 
 def _fmt_rate(rate: dict[str, Any]) -> str:
-    if rate.get("na"):
-        return str(rate["na"])
+    if rate.get("na"):  # the reason is listed under the table
+        return "n/a"
     if not rate["trials"]:
         return "–"
     low, high = rate["wilson95"]
