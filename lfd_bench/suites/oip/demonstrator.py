@@ -28,6 +28,7 @@ from lfd_bench.demo.record import Demonstration, Event, Stream
 from lfd_bench.demo.script import ViaPoint
 from lfd_bench.evaluation.success import evaluate_success
 from lfd_bench.geometry import Pose
+from lfd_bench.learners import capabilities as caps
 from lfd_bench.perception.boxes import boxes_of
 from lfd_bench.perception.depth import depth_to_points
 from lfd_bench.perception.tracking import (
@@ -454,6 +455,15 @@ class ObservedPerson(Demonstrator):
     hand and object streams, never the person's true motion."""
 
     name = DEMONSTRATOR
+    records = frozenset(
+        {
+            caps.HAND_POSES,  # wrist/<side>
+            caps.HAND_CONTACT,  # hand_points/<side>/<n>, hand_min_dist/<side>/<n>
+            caps.GRASP_EVENTS,  # grip / release events (ground truth of the filmed person)
+            caps.OBJECT_POSES,  # object/<n> from the first frame
+            caps.OBJECT_TRACKS,  # object/<n> and corrected/<n> on every frame, object_extents
+        }
+    )
     version = 1
 
     def add_to_scene(self, arena: mjcf.RootElement, task: TaskSpec, robot: RobotSpec) -> None:

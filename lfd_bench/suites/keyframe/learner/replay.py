@@ -30,6 +30,8 @@ from lfd_bench.learners.base import register
 from lfd_bench.sim.placement import demo_placement
 from lfd_bench.suites.keyframe.learner.learner import (
     HOLD_MM,
+    KEYFRAME_ROBOTS,
+    MOCAP_NEEDS,
     PROGRESS_POINTS,
     GmmPrimitivesSkill,
     _bind_grasps,
@@ -138,6 +140,8 @@ class SegmentReplayLearner:
     library (the ablation of Cui et al. 2024's §4.5 matching)."""
 
     name = LEARNER
+    needs = MOCAP_NEEDS
+    robots = KEYFRAME_ROBOTS
 
     def fit(self, demos: Sequence[Demonstration], task: Any) -> SegmentReplaySkill:
         if not demos:
