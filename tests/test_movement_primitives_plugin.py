@@ -1,8 +1,8 @@
 """The movement_primitives plug-in (``plugins/lfd-bench-movement-primitives``): two learners from
 a published library, installed as a third party installs them and found through entry points.
 
-Skipped unless the plug-in is installed (``pip install -e plugins/lfd-bench-movement-primitives
---no-deps``, as ``.ci/run`` does after the main install).
+Skipped unless the plug-in is installed (``pip install -e plugins/lfd-bench-movement-primitives``,
+as ``.ci/run`` does after the main install).
 """
 
 from __future__ import annotations
@@ -26,7 +26,7 @@ _installed = PLUGIN_LEARNERS <= {
 pytestmark = pytest.mark.skipif(
     not _installed,
     reason="the movement_primitives plug-in is not installed (pip install -e "
-    "plugins/lfd-bench-movement-primitives --no-deps) or its dependencies movement_primitives "
+    "plugins/lfd-bench-movement-primitives) or its dependencies movement_primitives "
     "and pytransform3d are missing",
 )
 PICK = "kinesthetic/pick-place-block-v1"
