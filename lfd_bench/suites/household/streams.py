@@ -26,6 +26,10 @@ simulation clock, ``truth/object/<name>/pose`` (T, 7); and in the demonstration'
 ``truth/actions``: one dict per pick-and-place, ``{"object", "grasp_type", "t_grasp",
 "t_release", "t_contact_table"}`` (seconds on the record's clock; ``grasp_type`` a name of
 :data:`CUTKOSKY`).
+
+Not truth, readable by learners: ``meta[TRANSMITTER_META]``, the magnetic tracker's transmitter
+position (3,) in the world frame, as a real setup surveys it once: the tracker's field distortion
+grows with the distance from it, which the learners' sensor fusion weighs (§3).
 """
 
 from __future__ import annotations
@@ -71,6 +75,9 @@ POWER = frozenset(CUTKOSKY[:5] + ("power_disk", "power_sphere", "platform", "lat
 CIRCULAR = frozenset(("power_disk", "power_sphere", "precision_disk", "precision_sphere", "tripod"))
 """Circular grasps: finger forces act toward the fingertips' centre G; the others (prismatic)
 act against the thumb (§4, Figs. 5-6)."""
+
+TRANSMITTER_META = "tracker/transmitter"
+"""Meta key of the tracker transmitter's world position (3,) (see the module docstring)."""
 
 ROBOT = "albert"
 """The robot every household task file names."""
