@@ -1,0 +1,255 @@
+"""The context rules of §4: which sensor constraint each phase of a pick-and-place runs under.
+
+Ehrenmann, Zöllner, Rogalla and Dillmann (2002), §4: "a set of logical rules that select sensor
+constraints depending on the execution context":
+
+* **Approach**: "The main approach direction vector is determined. Force control is set to 0 in
+  orthogonal direction to the approach vector. Along the grasp direction a maximum force threshold
+  is been selected." Here: a straight, slow Cartesian move along the approach direction that is a
+  :class:`~lfd_bench.planning.plan.GuardedSegment` on the wrist force sensor: it stops when the
+  hand is pushed back along the approach by more than :data:`APPROACH_FORCE_N`. *Zero force across
+  the approach is not modelled*: the executor has position servos only (no force or impedance
+  mode), so the hand is as stiff sideways as the arm's servo gains make it, and the guard reads
+  only the force's component along the approach. The move is slow (:data:`APPROACH_SPEED_M_S`)
+  so that a touch stops it before it shoves; the sideways give is the servos' finite stiffness,
+  nothing more.
+* **Grasp**: "Set force control to 0 in all directions", then "force controlled grasping by closing
+  the fingers". Here: a :class:`~lfd_bench.planning.plan.HandSegment` (the arm holds still at its
+  set-point) commanding the mapped posture; the Barrett-like hand's finger servos are force-limited
+  (their MJCF ``forcerange``), so the fingers close until the object stops them and then push with
+  at most that force: force-limited closing, not a touch-guarded one (the executor has no guard on
+  a hand segment).
+* **Retract**: "The main approach direction vector is determined" again: straight back along the
+  approach (and up for a grasp from the side), plain position control.
+* **Transfer**: "Segments of basic movements are chunked into complex robot moves depending on
+  direction and speed": :func:`chunk_transfer` merges consecutive pieces of the demonstrated path
+  whose direction turns by less than :data:`CHUNK_TURN_DEG` and whose speed stays within a factor
+  :data:`CHUNK_SPEED_RATIO`; each chunk becomes one straight robot move at the chunk's speed.
+* **Place** (the same approach rule toward the table): lower until the wrist sensor feels the table
+  push up by :data:`PLACE_FORCE_N` (a GuardedSegment, direction +z), open the hand, retract.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from lfd_bench.exceptions import PlanningError
+from lfd_bench.geometry import Pose
+from lfd_bench.planning.cartesian import CartesianPlanner
+from lfd_bench.planning.plan import ArmSegment, GuardedSegment, HandSegment
+
+APPROACH_FORCE_N = 3.0
+"""Force (N) pushing the hand back along its approach that ends an approach: a touch, not a
+shove. A cup of 0.2-0.3 kg on a wooden table slides under about μ m g ≈ 1-3 N sideways and tips
+from a push near its rim at about as much; the arm's own acceleration at approach speed shakes the
+reading by well under a newton (the hand's ~1.2 kg at ≤ 0.2 m/s²)."""
+PLACE_FORCE_N = 2.0
+"""Force (N) the table pushes up on the carried object that ends a put-down: a fraction of a
+plate's or cup's weight (2-5 N), so the object stands on the table before the hand lets go."""
+APPROACH_SPEED_M_S = 0.04
+"""TCP speed (m/s) of guarded moves: slow enough that the servos stop within a few millimetres of
+the contact (the guard is checked every physics step; the arm's momentum at 4 cm/s is small)."""
+MOVE_SPEED_M_S = 0.15
+"""TCP speed (m/s) of free Cartesian moves (retracts, transfer chunks)."""
+CART_ACCEL_M_S2 = 0.2
+"""TCP acceleration (m/s²) of every Cartesian move's ramps."""
+GRASP_S = 1.0
+"""Seconds a hand segment takes to close or open (the Barrett BH8's fingers close in about 1 s,
+Barrett's BH8-282 manual, approx.)."""
+PLACE_OVERSHOOT_M = 0.03
+"""How far below the demonstrated put-down height a guarded lowering may go if it feels nothing:
+perception's and the localisation's height error, with margin."""
+APPROACH_OVERSHOOT_M = 0.015
+"""How far past the mapped grasp pose a guarded approach may go if it feels nothing."""
+CHUNK_TURN_DEG = 20.0
+"""Largest change of direction (deg) within one transfer chunk."""
+CHUNK_SPEED_RATIO = 2.0
+"""Largest ratio of speeds within one transfer chunk."""
+CHUNK_STEP_M = 0.02
+"""The demonstrated path is resampled every this many metres before chunking (hand tremor and
+tracker noise below it would otherwise look like turns)."""
+
+
+@dataclass
+class ArmMotion:
+    """Cartesian moves of one arm with the base parked: a planner over the arm's joints (in the
+    scene model, base held at its *estimated* pose) and the base joints to hold in the plan
+    vector (the odometry command that brings the base there)."""
+
+    planner: CartesianPlanner
+    base_command: np.ndarray
+    """Base joints (3,) of the plan vector while the arm moves."""
+    max_joint_velocity: float
+    sensor: str = "wrist_force"
+
+    def full(self, q_arm: np.ndarray) -> np.ndarray:
+        """Plan-vector rows (N, 3 + D) from arm rows (N, D)."""
+        q_arm = np.atleast_2d(q_arm)
+        return np.concatenate([np.tile(self.base_command, (len(q_arm), 1)), q_arm], axis=1)
+
+    def timed(self, path: np.ndarray, speed: float) -> tuple[np.ndarray, np.ndarray]:
+        """Times for a joint path: the TCP on a trapezoid at ``speed`` along its arc, slowed as
+        a whole where a joint would pass the robot's limit."""
+        path = np.asarray(path, dtype=float)
+        if len(path) < 2:
+            return np.array([0.0, 0.1]), np.vstack([path, path])
+        tcp = np.asarray([self.planner.forward(q).pos for q in path])
+        arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(tcp, axis=0), axis=1))])
+        total = max(float(arc[-1]), 1e-6)
+        t_acc = speed / CART_ACCEL_M_S2
+        if CART_ACCEL_M_S2 * t_acc**2 >= total:
+            t_acc = float(np.sqrt(total / CART_ACCEL_M_S2))
+            peak, flat = CART_ACCEL_M_S2 * t_acc, 0.0
+        else:
+            peak, flat = speed, (total - CART_ACCEL_M_S2 * t_acc**2) / speed
+        duration = 2 * t_acc + flat
+
+        def time_at(s: np.ndarray) -> np.ndarray:  # inverse of the trapezoid's progress
+            s_acc = 0.5 * CART_ACCEL_M_S2 * t_acc**2
+            return np.where(
+                s < s_acc,
+                np.sqrt(2 * np.maximum(s, 0) / CART_ACCEL_M_S2),
+                np.where(
+                    s <= total - s_acc,
+                    t_acc + (s - s_acc) / peak,
+                    duration - np.sqrt(2 * np.maximum(total - s, 0) / CART_ACCEL_M_S2),
+                ),
+            )
+
+        t = time_at(arc)
+        t = np.maximum.accumulate(t)
+        for i in range(1, len(t)):  # strictly increasing (repeated waypoints)
+            t[i] = max(t[i], t[i - 1] + 1e-3)
+        step = np.diff(t)
+        ratio = np.max(np.abs(np.diff(path, axis=0)) / step[:, None]) / self.max_joint_velocity
+        if ratio > 1.0:
+            t = t * ratio
+        return t, path
+
+    def line(self, name: str, q_arm: np.ndarray, start: Pose, goal: Pose,
+             speed: float = MOVE_SPEED_M_S) -> ArmSegment:  # fmt: skip
+        """A straight TCP move ``start`` → ``goal`` from the arm joints ``q_arm``."""
+        path = self.planner.straight_line(start, goal, q_arm, spacing=0.01)
+        t, path = self.timed(path, speed)
+        return ArmSegment(name, t, self.full(path))
+
+    def guarded(self, name: str, q_arm: np.ndarray, start: Pose, goal: Pose, push: np.ndarray,
+                threshold: float) -> GuardedSegment:  # fmt: skip
+        """A slow straight TCP move that stops when the force on the hand along ``push`` (world,
+        unit) passes ``threshold`` newtons."""
+        path = self.planner.straight_line(start, goal, q_arm, spacing=0.005)
+        t, path = self.timed(path, APPROACH_SPEED_M_S)
+        push = np.asarray(push, dtype=float)
+        push = push / np.linalg.norm(push)
+        return GuardedSegment(name, t, self.full(path), self.sensor, tuple(push.tolist()),
+                              threshold)  # fmt: skip
+
+
+def approach_direction(pre: Pose, grasp: Pose) -> np.ndarray:
+    """The main approach direction (unit, world): from the pre-grasp to the grasp."""
+    d = np.asarray(grasp.pos) - np.asarray(pre.pos)
+    n = float(np.linalg.norm(d))
+    if n < 1e-6:
+        raise PlanningError("pre-grasp and grasp poses coincide: no approach direction")
+    return d / n
+
+
+def approach(motion: ArmMotion, q_arm: np.ndarray, pre: Pose, grasp: Pose) -> GuardedSegment:
+    """Approach rule: along the approach direction to (a little past) the grasp pose, stopping
+    on a push back along it of :data:`APPROACH_FORCE_N`."""
+    a = approach_direction(pre, grasp)
+    beyond = Pose(np.asarray(grasp.pos) + a * APPROACH_OVERSHOOT_M, grasp.quat)
+    return motion.guarded("approach", q_arm, pre, beyond, -a, APPROACH_FORCE_N)
+
+
+def grasp(posture: str, arm: int = 0) -> HandSegment:
+    """Grasp rule: the arm held (no force on it), the fingers closed into the mapped posture by
+    their force-limited servos."""
+    return HandSegment(f"grasp ({posture})", posture, GRASP_S, arm=arm)
+
+
+def release(arm: int = 0) -> HandSegment:
+    """Ungrasp: open the hand, the arm held."""
+    return HandSegment("release", "open", GRASP_S, arm=arm)
+
+
+def retract(motion: ArmMotion, q_arm: np.ndarray, at: Pose, direction: np.ndarray,
+            distance: float, up: float = 0.0, name: str = "retract") -> ArmSegment:  # fmt: skip
+    """Retract rule: straight back along ``-direction`` by ``distance`` (and ``up`` metres
+    higher), orientation kept."""
+    d = np.asarray(direction, dtype=float)
+    goal = Pose(np.asarray(at.pos) - d / np.linalg.norm(d) * distance + (0.0, 0.0, up), at.quat)
+    return motion.line(name, q_arm, at, goal)
+
+
+def place(motion: ArmMotion, q_arm: np.ndarray, above: Pose, put_down: Pose) -> GuardedSegment:
+    """Place rule: lower from ``above`` towards (a little below) ``put_down`` until the table
+    pushes up by :data:`PLACE_FORCE_N`."""
+    low = Pose(np.asarray(put_down.pos) - (0.0, 0.0, PLACE_OVERSHOOT_M), put_down.quat)
+    return motion.guarded("place", q_arm, above, low, np.array([0.0, 0.0, 1.0]), PLACE_FORCE_N)
+
+
+# ------------------------------------------------------------------------------------------------
+# Transfer chunking.
+# ------------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Chunk:
+    """One robot move of a chunked transfer: the path's index range, its end point and speed."""
+
+    start: int
+    end: int
+    """Indices into the resampled path (inclusive)."""
+    speed_m_s: float
+
+
+def resample_path(t: np.ndarray, points: np.ndarray, step: float = CHUNK_STEP_M
+                  ) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+    """Times and points of a path kept every ``step`` metres of travel (first and last kept)."""
+    t, points = np.asarray(t, dtype=float), np.asarray(points, dtype=float)
+    if len(t) != len(points) or len(t) < 2 or points.ndim != 2:
+        raise PlanningError(f"transfer path needs ≥ 2 timed points, got {points.shape}")
+    keep = [0]
+    for i in range(1, len(points)):
+        if np.linalg.norm(points[i] - points[keep[-1]]) >= step:
+            keep.append(i)
+    if keep[-1] != len(points) - 1:
+        if len(keep) > 1 and np.linalg.norm(points[-1] - points[keep[-1]]) < 0.5 * step:
+            keep[-1] = len(points) - 1
+        else:
+            keep.append(len(points) - 1)
+    return t[keep], points[keep]
+
+
+def chunk_transfer(
+    t: np.ndarray,
+    points: np.ndarray,
+    max_turn_deg: float = CHUNK_TURN_DEG,
+    speed_ratio: float = CHUNK_SPEED_RATIO,
+) -> tuple[np.ndarray, list[Chunk]]:
+    """The demonstrated transfer path (times (N,), points (N, 3)) resampled and cut into chunks
+    of similar direction and speed (§4, "Transfer"): a piece joins the current chunk when its
+    direction is within ``max_turn_deg`` of the chunk's first piece and its speed within a
+    factor ``speed_ratio`` of the chunk's mean. Returns the resampled points and the chunks."""
+    t, points = resample_path(t, points)
+    steps = np.diff(points, axis=0)
+    lengths = np.linalg.norm(steps, axis=1)
+    dts = np.maximum(np.diff(t), 1e-6)
+    speeds = lengths / dts
+    dirs = steps / np.maximum(lengths, 1e-9)[:, None]
+    cos_turn = np.cos(np.radians(max_turn_deg))
+    chunks: list[Chunk] = []
+    first = 0
+    for i in range(1, len(steps)):
+        mean = float(np.sum(lengths[first:i]) / np.sum(dts[first:i]))
+        same_way = float(dirs[i] @ dirs[first]) >= cos_turn
+        same_pace = 1.0 / speed_ratio <= speeds[i] / max(mean, 1e-9) <= speed_ratio
+        if not (same_way and same_pace):
+            chunks.append(Chunk(first, i, mean))
+            first = i
+    mean = float(np.sum(lengths[first:]) / np.sum(dts[first:]))
+    chunks.append(Chunk(first, len(steps), mean))
+    return points, chunks
