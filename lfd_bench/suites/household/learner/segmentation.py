@@ -1,0 +1,283 @@
+"""Trajectory segmentation: when the hand took hold of an object and when it let go.
+
+Ehrenmann et al. (2002), §3, Fig. 2, step 1: "the time of contact between hand and object has to
+[be] determined. This is done by analyzing the force values with a threshold based algorithm. To
+improve the reliability of the system the results are fused with a second algorithm, based on
+the analysis of trajectories of finger poses, velocity and acceleration w.r.t. to minima."
+
+Ours, on the preprocessed force clock (:mod:`.preprocess`):
+
+1. The summed fingertip force crosses :data:`FORCE_ON_N` upward (contact) and later falls below
+   :data:`FORCE_OFF_N` (release): a threshold with hysteresis, so sensor noise around one level
+   does not chatter. Contacts apart by less than :data:`MERGE_S` are one.
+2. Each crossing is fused with the finger motion: the fingers close onto the object and stop
+   (the flexion speed's minimum, where the acceleration changes sign, after a closing peak) and
+   open again to let go (the minimum before the opening peak). A grasp crossing is moved to
+   that minimum; a force rise without a finger-motion peak around it (a knock, a sensor blip)
+   is no grasp and is dropped. A release without an opening motion keeps its crossing.
+
+:func:`segmentation_accuracy` scores found intervals against the demonstration's truth
+(``meta["truth/actions"]``) with a stated tolerance (:data:`TOL_S`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from lfd_bench.exceptions import InvalidDemoFileError
+from lfd_bench.suites.household.learner.preprocess import Preprocessed
+from lfd_bench.suites.household.streams import GLOVE_JOINTS
+
+FORCE_ON_N = 1.0
+"""Summed fingertip force that starts a contact. Household objects of 0.1-0.5 kg need a few
+newtons of grip (grip-force safety margins, Johansson and Westling 1984: grip about 1.5-2 times
+the slip limit), so 1 N is reached early in every real grasp while FSR noise (a few 0.01 N per
+pad, approx.) stays far below it."""
+FORCE_OFF_N = 0.4
+"""Summed force below which the contact has ended (hysteresis: 40 % of the onset level)."""
+MERGE_S = 0.15
+"""Contacts closer than this are one (a force dip while re-gripping is no release)."""
+MIN_CONTACT_S = 0.2
+"""Shorter contacts are not grasps (no object is picked and placed in 0.2 s)."""
+SEARCH_BEFORE_S = 0.6
+"""How far before a force onset the closing motion may peak (a reach-to-grasp closes the hand
+over roughly its last 0.5 s, Jeannerod 1984)."""
+SEARCH_AFTER_S = 0.6
+"""How far after a release crossing the opening motion may peak."""
+REFINE_S = 0.3
+"""A velocity minimum farther than this from the force crossing is not taken as the instant."""
+MIN_PEAK_RAD_S = 0.5
+"""Least flexion speed (norm over the flexion sensors, rad/s) that counts as finger motion; the
+actual threshold is the larger of this and :data:`NOISE_FACTOR` times the record's median."""
+NOISE_FACTOR = 6.0
+LOW_FRACTION = 0.3
+"""A velocity minimum must fall below this fraction of its peak (a wiggle on the flank is none)."""
+TOL_S = 0.15
+"""Tolerance for a found grasp or release instant to count as correct: 15 samples at the force
+rate, about the time the fingers take to build up grip after touching (our choice)."""
+
+FLEXION = tuple(
+    i for i, n in enumerate(GLOVE_JOINTS) if n.endswith(("_mcp", "_pip", "_dip", "_ip", "_flex"))
+    and n != "wrist_flex"
+)
+"""Glove columns that close and open the hand (abduction, palm arch and wrist excluded)."""
+
+
+@dataclass(frozen=True)
+class GraspInterval:
+    """One contact: the hand held an object from ``t_grasp`` to ``t_release`` (s).
+
+    ``t_force_on``/``t_force_off`` are the raw threshold crossings; ``refined_grasp`` and
+    ``refined_release`` say whether a finger-motion minimum moved them."""
+
+    t_grasp: float
+    t_release: float
+    t_force_on: float
+    t_force_off: float
+    refined_grasp: bool = True
+    refined_release: bool = True
+
+    @property
+    def duration(self) -> float:
+        return self.t_release - self.t_grasp
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "t_grasp": self.t_grasp,
+            "t_release": self.t_release,
+            "t_force_on": self.t_force_on,
+            "t_force_off": self.t_force_off,
+            "refined_grasp": self.refined_grasp,
+            "refined_release": self.refined_release,
+        }
+
+
+def finger_speed(pre: Preprocessed) -> np.ndarray:
+    """Flexion speed (T,): the norm of the flexion sensors' velocity (rad/s)."""
+    return np.linalg.norm(pre.glove_vel[:, FLEXION], axis=1)
+
+
+def contacts(force_sum: np.ndarray, t: np.ndarray) -> list[tuple[int, int]]:
+    """Sample index pairs (on, off) of the force threshold with hysteresis, merged and pruned."""
+    out: list[list[int]] = []
+    on = None
+    for i, f in enumerate(force_sum):
+        if on is None and f > FORCE_ON_N:
+            on = i
+        elif on is not None and f < FORCE_OFF_N:
+            out.append([on, i])
+            on = None
+    if on is not None:
+        out.append([on, len(force_sum) - 1])
+    merged: list[list[int]] = []
+    for a, b in out:
+        if merged and t[a] - t[merged[-1][1]] < MERGE_S:
+            merged[-1][1] = b
+        else:
+            merged.append([a, b])
+    return [(a, b) for a, b in merged if t[b] - t[a] >= MIN_CONTACT_S]
+
+
+def _local_minima(s: np.ndarray) -> np.ndarray:
+    """Indices where the speed stops falling and starts rising (the acceleration's - to +
+    zero crossing)."""
+    d = np.diff(s)
+    return np.nonzero((d[:-1] < 0) & (d[1:] >= 0))[0] + 1
+
+
+def _grasp_instant(s: np.ndarray, t: np.ndarray, on: int, peak_min: float) -> int | None:
+    """The velocity minimum ending the closing motion around force onset ``on``, or None."""
+    lo = int(np.searchsorted(t, t[on] - SEARCH_BEFORE_S))
+    hi = int(np.searchsorted(t, t[on] + REFINE_S))
+    if hi <= lo + 2:
+        return None
+    peak = lo + int(np.argmax(s[lo:hi]))
+    if s[peak] < peak_min:
+        return None
+    end = min(len(s) - 1, int(np.searchsorted(t, t[on] + REFINE_S + SEARCH_AFTER_S)))
+    minima = _local_minima(s[peak : end + 1]) + peak
+    low = minima[s[minima] < LOW_FRACTION * s[peak]]
+    if len(low) == 0:
+        return None
+    return int(low[0])
+
+
+def _release_instant(s: np.ndarray, t: np.ndarray, off: int, peak_min: float) -> int | None:
+    """The velocity minimum starting the opening motion around force offset ``off``, or None."""
+    lo = int(np.searchsorted(t, t[off] - REFINE_S))
+    hi = int(np.searchsorted(t, t[off] + SEARCH_AFTER_S))
+    if hi <= lo + 2:
+        return None
+    peak = lo + int(np.argmax(s[lo:hi]))
+    if s[peak] < peak_min:
+        return None
+    start = max(0, int(np.searchsorted(t, t[off] - REFINE_S - SEARCH_BEFORE_S)))
+    minima = _local_minima(s[start : peak + 1]) + start
+    low = minima[s[minima] < LOW_FRACTION * s[peak]]
+    if len(low) == 0:
+        return None
+    return int(low[-1])
+
+
+def segment(pre: Preprocessed) -> list[GraspInterval]:
+    """The grasp intervals of a demonstration (§3 trajectory segmentation), in time order.
+
+    Raises :class:`InvalidDemoFileError` when there is no contact at all: a pick-and-place
+    demonstration without one holds nothing to learn."""
+    t = pre.t
+    fsum = pre.forces.sum(axis=1)
+    found = contacts(fsum, t)
+    if not found:
+        raise InvalidDemoFileError(
+            f"demonstration has no contact: the summed fingertip force never exceeds "
+            f"{FORCE_ON_N} N for {MIN_CONTACT_S} s (peak {fsum.max():.2f} N)"
+        )
+    s = finger_speed(pre)
+    peak_min = max(MIN_PEAK_RAD_S, NOISE_FACTOR * float(np.median(s)))
+    out: list[GraspInterval] = []
+    for on, off in found:
+        g = _grasp_instant(s, t, on, peak_min)
+        if g is None:
+            continue  # a force rise without the fingers closing: no grasp
+        if abs(t[g] - t[on]) > REFINE_S:
+            g = on
+        r = _release_instant(s, t, off, peak_min)
+        refined_r = r is not None and abs(t[r] - t[off]) <= REFINE_S and r > g
+        r_i = r if refined_r and r is not None else off
+        out.append(
+            GraspInterval(float(t[g]), float(t[r_i]), float(t[on]), float(t[off]),
+                          True, bool(refined_r))  # fmt: skip
+        )
+    return out
+
+
+# Scoring against truth --------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class SegmentationScore:
+    """Found grasp intervals against true ones (one-to-one, nearest grasp instants first).
+
+    ``grasp_errors``/``release_errors`` (s, signed found - true) are of the matched pairs; a
+    pair is a hit when both instants are within ``tol_s``."""
+
+    n_true: int
+    n_found: int
+    matched: int
+    hits: int
+    grasp_errors: tuple[float, ...]
+    release_errors: tuple[float, ...]
+    tol_s: float
+
+    @property
+    def missed(self) -> int:
+        return self.n_true - self.matched
+
+    @property
+    def spurious(self) -> int:
+        return self.n_found - self.matched
+
+    @property
+    def accuracy(self) -> float:
+        """Hits over the union of true and found intervals: 1 only with every true grasp found
+        within tolerance and nothing spurious."""
+        union = self.n_true + self.spurious
+        return self.hits / union if union else 1.0
+
+    @property
+    def worst_error_s(self) -> float:
+        errs = [abs(e) for e in self.grasp_errors + self.release_errors]
+        return max(errs) if errs else 0.0
+
+
+def _times(x: GraspInterval | Mapping[str, Any]) -> tuple[float, float]:
+    if isinstance(x, GraspInterval):
+        return x.t_grasp, x.t_release
+    return float(x["t_grasp"]), float(x["t_release"])
+
+
+def match(
+    found: Sequence[GraspInterval | Mapping[str, Any]],
+    truth: Sequence[GraspInterval | Mapping[str, Any]],
+    max_gap_s: float = 1.0,
+) -> list[tuple[int, int]]:
+    """One-to-one (found index, true index) pairs, closest grasp instants first; a pair needs
+    its intervals to overlap or their grasp instants within ``max_gap_s``."""
+    f = [_times(x) for x in found]
+    g = [_times(x) for x in truth]
+    pairs = []
+    for i, (a0, a1) in enumerate(f):
+        for j, (b0, b1) in enumerate(g):
+            overlap = min(a1, b1) - max(a0, b0)
+            if overlap > 0 or abs(a0 - b0) <= max_gap_s:
+                pairs.append((abs(a0 - b0) + abs(a1 - b1), i, j))
+    used_f: set[int] = set()
+    used_t: set[int] = set()
+    out = []
+    for _, i, j in sorted(pairs):
+        if i not in used_f and j not in used_t:
+            used_f.add(i)
+            used_t.add(j)
+            out.append((i, j))
+    return sorted(out)
+
+
+def segmentation_accuracy(
+    found: Iterable[GraspInterval | Mapping[str, Any]],
+    truth: Iterable[GraspInterval | Mapping[str, Any]],
+    tol_s: float = TOL_S,
+) -> SegmentationScore:
+    """Score found grasp intervals against the true ones (``meta["truth/actions"]``)."""
+    found, truth = list(found), list(truth)
+    pairs = match(found, truth)
+    ge, re, hits = [], [], 0
+    for i, j in pairs:
+        (a0, a1), (b0, b1) = _times(found[i]), _times(truth[j])
+        ge.append(a0 - b0)
+        re.append(a1 - b1)
+        hits += abs(a0 - b0) <= tol_s and abs(a1 - b1) <= tol_s
+    return SegmentationScore(len(truth), len(found), len(pairs), hits, tuple(ge), tuple(re), tol_s)
