@@ -84,7 +84,9 @@ class SensorSpec:
 
     name: str
     kind: str
-    """MuJoCo sensor element: ``force`` or ``torque`` (a wrist F/T sensor is one of each)."""
+    """MuJoCo sensor element on a site: ``force`` or ``torque`` (a wrist F/T sensor is one of
+    each), ``touch`` (a tactile pad: the normal force of contacts inside the site's volume),
+    ``rangefinder`` (one beam along the site's z axis)."""
     site: str
     arm: str | None = None
     """For a hand site: which arm's hand (default the first)."""
@@ -106,11 +108,27 @@ class MobileBaseSpec:
     kp: float = 2000.0
     kv: float = 400.0
     max_speed: float = 0.5
-    """m/s (and rad/s for yaw) the planners may ask of the base."""
+    """m/s (and rad/s for yaw, unless ``max_yaw_rate`` is given) the planners may ask of the
+    base."""
+    yaw_kp: float | None = None
+    """Gain of the yaw servo (N m/rad); None: ``kp``."""
+    yaw_kv: float | None = None
+    """Damping of the yaw servo (N m s/rad); None: ``kv``."""
+    max_yaw_rate: float | None = None
+    """rad/s the planners may ask of the yaw; None: ``max_speed``."""
+    max_accel: float | None = None
+    """m/s^2 (and rad/s^2 for yaw) the planners may ask of the base; None: no limit stated."""
 
     @property
     def joints(self) -> tuple[str, ...]:
         return ("base_x", "base_y", "base_yaw")
+
+    def gains(self, joint: str) -> tuple[float, float]:
+        """(kp, kv) of one base joint's position servo."""
+        if joint == "base_yaw":
+            return (self.kp if self.yaw_kp is None else self.yaw_kp,
+                    self.kv if self.yaw_kv is None else self.yaw_kv)  # fmt: skip
+        return self.kp, self.kv
 
 
 @dataclass(frozen=True)

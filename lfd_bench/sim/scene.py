@@ -91,10 +91,10 @@ def attach_robot(arena: mjcf.RootElement, robot: RobotSpec) -> None:
         for joint in robot.base.joints:
             kind, axis = axes[joint]
             element = frame.add("joint", name=joint, type=kind, axis=axis)
+            kp, kv = robot.base.gains(joint)
             arena.actuator.add(
-                "position", name=f"{robot.prefix}_{joint}", joint=element, kp=robot.base.kp,
-                kv=robot.base.kv,
-            )  # fmt: skip
+                "position", name=f"{robot.prefix}_{joint}", joint=element, kp=kp, kv=kv
+            )
 
 
 def _attach_object(arena: mjcf.RootElement, obj: ObjectSpec, instance: str) -> None:
