@@ -94,7 +94,7 @@ PROTOTYPES: dict[str, Prototype] = {
 }  # fmt: skip
 assert tuple(PROTOTYPES) == CUTKOSKY
 
-USED = tuple(i for i, n in enumerate(GLOVE_JOINTS) if n != "wrist_flex")
+USED = [i for i, n in enumerate(GLOVE_JOINTS) if n != "wrist_flex"]
 """Glove columns compared (wrist flexion says how the hand is held, not how it grasps)."""
 
 
