@@ -87,8 +87,13 @@ def make_demo(
         tc = tg + settle_grip + carry
         tr = tc + rest
         truth_actions.append(
-            {"object": a.obj, "grasp_type": a.grasp_type, "t_grasp": tg, "t_release": tr,
-             "t_contact_table": tc}  # fmt: skip
+            {
+                "object": a.obj,
+                "grasp_type": a.grasp_type,
+                "t_grasp": tg,
+                "t_release": tr,
+                "t_contact_table": tc,
+            }  # fmt: skip
         )
         lift = (p0 + p1) / 2 + [0, 0, 0.15]
         way_t += [tg, tg + settle_grip, tg + settle_grip + carry / 2, tc, tr, tr + open_s]

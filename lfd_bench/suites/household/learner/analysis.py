@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from lfd_bench.demo.record import Demonstration, Stream
+from lfd_bench.exceptions import InvalidDemoFileError
 from lfd_bench.suites.household.learner.grasp_mapping import MappedGrasp, map_demonstrated_grasp
 from lfd_bench.suites.household.learner.grasp_phases import (
     Phase,
@@ -262,4 +263,10 @@ def analyse(
     """Preprocess, segment and analyse a whole demonstration (bad input: one-line
     :class:`~lfd_bench.exceptions.InvalidDemoFileError`)."""
     pre = preprocess(demo)
-    return analyse_intervals(pre, segment(pre), surfaces, None, None, fingertips, palm_of)
+    intervals = segment(pre)
+    if not intervals:
+        raise InvalidDemoFileError(
+            f"demonstration of {demo.task} has no grasp: every fingertip contact came without "
+            "the fingers closing (a knock or a sensor blip, §3's finger-motion check)"
+        )
+    return analyse_intervals(pre, intervals, surfaces, None, None, fingertips, palm_of)

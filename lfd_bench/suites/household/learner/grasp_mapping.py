@@ -62,11 +62,14 @@ PLATFORM_POSTURE = "open"
 """The platform grasp presses no fingertip against another: the flat hand (robot.py's open)."""
 
 
-def fit_plane(points: np.ndarray, hint_normal: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+def fit_plane(
+    points: np.ndarray, hint_normal: np.ndarray | None = None
+) -> tuple[np.ndarray, np.ndarray]:
     """Least-squares plane (unit normal, centre G) through (n, 3) points, n >= 2.
 
     With two points (or collinear ones) the plane is the one through their line whose normal
-    is nearest ``hint_normal`` (the palm normal), so the result is defined. The normal's sign follows ``hint_normal`` where given."""
+    is nearest ``hint_normal`` (the palm normal), so the result is defined. The normal's sign
+    follows ``hint_normal`` where given."""
     p = np.asarray(points, dtype=float)
     if p.ndim != 2 or p.shape[1] != 3 or len(p) < 2:
         raise ValueError(f"fit_plane needs (n >= 2, 3) points, got {p.shape}")
@@ -205,7 +208,8 @@ class MappedGrasp:
             "centre": np.asarray(self.centre).tolist(),
             "normal": np.asarray(self.normal).tolist(),
             "hand_pose": np.asarray(self.hand_pose).tolist(),
-            "hand_pose_object": None if self.hand_pose_object is None
+            "hand_pose_object": None
+            if self.hand_pose_object is None
             else np.asarray(self.hand_pose_object).tolist(),
             "power": bool(self.power),
         }
@@ -221,8 +225,9 @@ class MappedGrasp:
                 spread=float(d["spread"]),
                 fingers=tuple(str(f) for f in d["fingers"]),
                 groups=tuple(tuple(str(f) for f in g) for g in d["groups"]),
-                robot_fingers={str(k): tuple(str(f) for f in v)
-                               for k, v in dict(d["robot_fingers"]).items()},  # fmt: skip
+                robot_fingers={
+                    str(k): tuple(str(f) for f in v) for k, v in dict(d["robot_fingers"]).items()
+                },  # fmt: skip
                 coupling=np.asarray(d["coupling"], dtype=float),
                 centre=np.asarray(d["centre"], dtype=float),
                 normal=np.asarray(d["normal"], dtype=float),
@@ -296,7 +301,9 @@ def map_grasp(
     else:
         z = normal
         opp = _group_centroid(tips, fingers, robot_fingers.get("F3", ()))
-        rest = _group_centroid(tips, fingers, robot_fingers.get("F1", ()) + robot_fingers.get("F2", ()))
+        rest = _group_centroid(
+            tips, fingers, robot_fingers.get("F1", ()) + robot_fingers.get("F2", ())
+        )
         y = _in_plane(opp - rest, z) if opp is not None and rest is not None else palm_R[:, 1]
         if np.linalg.norm(y) < 1e-6:
             y = _in_plane(palm_R[:, 1], z)
@@ -312,7 +319,9 @@ def map_grasp(
     )  # fmt: skip
 
 
-def _group_centroid(tips: np.ndarray, fingers: Sequence[str], group: Sequence[str]) -> np.ndarray | None:
+def _group_centroid(
+    tips: np.ndarray, fingers: Sequence[str], group: Sequence[str]
+) -> np.ndarray | None:
     if not group:
         return None
     return tips[[FINGERS.index(f) for f in group]].mean(axis=0)
@@ -362,4 +371,3 @@ def map_demonstrated_grasp(
         palm_of = palm_of or human_hand.palm_pose
     tips = np.asarray(fingertips(np.asarray(glove, dtype=float), np.asarray(wrist, dtype=float)))
     return map_grasp(grasp_type, tips, forces, np.asarray(palm_of(wrist)), object_pose)
-

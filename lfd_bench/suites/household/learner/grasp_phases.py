@@ -88,7 +88,9 @@ def label_samples(pre: Preprocessed, i0: int, i1: int) -> tuple[np.ndarray, np.n
     win = max(3, int(round(MEDIAN_S * hz)) | 1)
     base = median_filter(f, size=win, mode="nearest")
     hf = f - base
-    rms = np.sqrt(np.maximum(0.0, uniform_filter1d(hf**2, max(1, int(round(RMS_S * hz))), mode="nearest")))
+    rms = np.sqrt(
+        np.maximum(0.0, uniform_filter1d(hf**2, max(1, int(round(RMS_S * hz))), mode="nearest"))
+    )
     noise = 1.4826 * float(np.median(np.abs(hf - np.median(hf))))
     threshold = max(EXTERNAL_MIN_N, EXTERNAL_FACTOR * noise)
     external = rms > threshold
@@ -120,7 +122,7 @@ def _merge_short(labels: np.ndarray, min_len: int) -> np.ndarray:
         runs = _runs(labels)
         if len(runs) < 2:
             break
-        for k, (lab, a, b) in enumerate(runs):
+        for k, (_lab, a, b) in enumerate(runs):
             if b - a >= min_len:
                 continue
             left = runs[k - 1] if k > 0 else None

@@ -159,7 +159,9 @@ def classify(mean_angles: np.ndarray, contacts: np.ndarray) -> Classified:
 def confusion(pred: Sequence[str], truth: Sequence[str]) -> np.ndarray:
     """(16, 16) counts, row = true type, column = predicted type, both in CUTKOSKY order."""
     if len(pred) != len(truth):
-        raise ValueError(f"confusion needs as many predictions ({len(pred)}) as truths ({len(truth)})")
+        raise ValueError(
+            f"confusion needs as many predictions ({len(pred)}) as truths ({len(truth)})"
+        )
     index = {n: i for i, n in enumerate(CUTKOSKY)}
     m = np.zeros((len(CUTKOSKY), len(CUTKOSKY)), dtype=int)
     for p, t in zip(pred, truth, strict=True):

@@ -140,16 +140,22 @@ class MacroOp:
         for key in ("pre", "add", "delete"):
             v = d.get(key, [])
             if not isinstance(v, list) or not all(isinstance(x, str) for x in v):
-                raise InvalidSkillFileError(f"macro-operator {where}: {key} must be a list of strings")
+                raise InvalidSkillFileError(
+                    f"macro-operator {where}: {key} must be a list of strings"
+                )
             lits[key] = tuple(v)
         times = []
         for key in ("t0", "t1"):
             v = d.get(key, 0.0)
             if isinstance(v, bool) or not isinstance(v, int | float) or not np.isfinite(v):
-                raise InvalidSkillFileError(f"macro-operator {where}: {key} must be a finite number")
+                raise InvalidSkillFileError(
+                    f"macro-operator {where}: {key} must be a finite number"
+                )
             times.append(float(v))
         if times[1] < times[0]:
-            raise InvalidSkillFileError(f"macro-operator {where}: ends ({times[1]}) before it starts ({times[0]})")
+            raise InvalidSkillFileError(
+                f"macro-operator {where}: ends ({times[1]}) before it starts ({times[0]})"
+            )
         data = d.get("data", {})
         if not isinstance(data, Mapping):
             raise InvalidSkillFileError(f"macro-operator {where}: data must be an object")

@@ -111,7 +111,9 @@ def validate(demo: Demonstration) -> None:
             f"in the order {', '.join(FINGERS)}"
         )
     if tracker.x.ndim != 2 or tracker.x.shape[1] != 7:
-        raise InvalidDemoFileError(f"{where}: {TRACKER} must be (T, 7) poses, got {tracker.x.shape}")
+        raise InvalidDemoFileError(
+            f"{where}: {TRACKER} must be (T, 7) poses, got {tracker.x.shape}"
+        )
     for name, s in demo.streams.items():
         if not (np.all(np.isfinite(s.x)) and np.all(np.isfinite(s.t))):
             raise InvalidDemoFileError(f"{where}: stream {name!r} contains NaN or infinite values")

@@ -61,8 +61,9 @@ TOL_S = 0.15
 rate, about the time the fingers take to build up grip after touching (our choice)."""
 
 FLEXION = tuple(
-    i for i, n in enumerate(GLOVE_JOINTS) if n.endswith(("_mcp", "_pip", "_dip", "_ip", "_flex"))
-    and n != "wrist_flex"
+    i
+    for i, n in enumerate(GLOVE_JOINTS)
+    if n.endswith(("_mcp", "_pip", "_dip", "_ip", "_flex")) and n != "wrist_flex"
 )
 """Glove columns that close and open the hand (abduction, palm arch and wrist excluded)."""
 
@@ -189,8 +190,9 @@ def segment(pre: Preprocessed) -> list[GraspInterval]:
         refined_r = r is not None and abs(t[r] - t[off]) <= REFINE_S and r > g
         r_i = r if refined_r and r is not None else off
         out.append(
-            GraspInterval(float(t[g]), float(t[r_i]), float(t[on]), float(t[off]),
-                          True, bool(refined_r))  # fmt: skip
+            GraspInterval(
+                float(t[g]), float(t[r_i]), float(t[on]), float(t[off]), True, bool(refined_r)
+            )  # fmt: skip
         )
     return out
 

@@ -106,7 +106,9 @@ def review(
         tg, tr = h.t_grasp, h.t_release
         if abs(tg - t.t_grasp) > tol_s or abs(tr - t.t_release) > tol_s:
             counts["segments"] += 1
-            log.append(f"segment {tg:.2f}-{tr:.2f} s corrected to {t.t_grasp:.2f}-{t.t_release:.2f} s")
+            log.append(
+                f"segment {tg:.2f}-{tr:.2f} s corrected to {t.t_grasp:.2f}-{t.t_release:.2f} s"
+            )
             tg, tr = t.t_grasp, t.t_release
         gtype, obj = h.grasp_type, h.obj
         if gtype != t.grasp_type:
