@@ -48,9 +48,16 @@ MIN_BEAMS = 30
 non-parallel walls to fix them."""
 MAX_RESIDUAL_M = 0.05
 """A match whose median end-point distance stays above this has not found the map."""
-START_YAWS = np.radians((0.0, -4.0, 4.0))
-"""Yaw offsets (rad) of the starts around the prior: a prior more than a few degrees off can
-settle on a wall's neighbour; three starts cover the odometry's 3σ."""
+MAX_CORRECTION = (0.25, np.radians(15.0))
+"""The farthest (m, rad) a match may be from the odometry prior: five σ of its error. A match
+farther off fits some other part of a room that looks alike from there (a symmetric room turned
+round), not where the robot is."""
+GRID_XY_M = np.arange(-0.12, 0.121, 0.04)
+GRID_YAW_RAD = np.radians(np.arange(-8.0, 8.01, 2.0))
+"""Offsets from the prior of the coarse grid searched first (3σ of the odometry error): the
+matcher's local minimisation alone can settle with a beam group on a neighbouring segment."""
+STARTS = 3
+"""The best grid cells the local minimisation starts from."""
 
 
 @dataclass(frozen=True)
@@ -168,6 +175,7 @@ def scan_from_scene(
     prefix: str,
     rng: np.random.Generator | None,
     noise: float = RANGE_NOISE_M,
+    max_range: float = np.inf,
 ) -> Scan:
     """The robot's laser as it reads in the scene at ``qpos`` (the robot's true joints: the
     physics' pose, not the planner's belief), with range noise, in the frame of ``base_body``.
@@ -192,7 +200,7 @@ def scan_from_scene(
         origins.append(local[:2])
         angles.append(np.arctan2(axis[1], axis[0]))
         reading = float(data.sensordata[model.sensor_adr[i]])
-        ranges.append(np.nan if reading < 0 else reading)
+        ranges.append(np.nan if reading < 0 or reading > max_range else reading)
     r = np.asarray(ranges)
     if rng is not None:
         r = r + rng.normal(0.0, noise, size=r.shape)
@@ -216,14 +224,52 @@ class Localization:
     """Valid returns used."""
 
 
-def _distances(points: np.ndarray, segments: np.ndarray) -> np.ndarray:
-    """Distance (N,) of each point to its nearest segment."""
+def _distances(points: np.ndarray, segments: np.ndarray, viewpoints: np.ndarray) -> np.ndarray:
+    """Distance (N,) of each point to its nearest segment that faces the point's viewpoint
+    (N, 2) (a laser sees a wall's near face only; without this a scan shifted by a wall's
+    thickness fits its far faces as well). Outlines run counter-clockwise, so a segment's
+    outward normal is its direction turned clockwise."""
     a, b = segments[None, :, 0, :], segments[None, :, 1, :]
     e = b - a
+    normal = np.stack([e[..., 1], -e[..., 0]], axis=-1)
+    facing = np.sum((viewpoints[:, None, :] - a) * normal, axis=-1) > 0
     p = points[:, None, :]
     u = np.clip(np.sum((p - a) * e, axis=-1) / np.maximum(np.sum(e * e, axis=-1), 1e-12), 0, 1)
     closest = a + u[..., None] * e
-    return np.sqrt(np.min(np.sum((p - closest) ** 2, axis=-1), axis=1))
+    d2 = np.where(facing, np.sum((p - closest) ** 2, axis=-1), np.inf)
+    return np.sqrt(np.min(d2, axis=1))
+
+
+def _grid_starts(scan: Scan, segments: np.ndarray, prior: np.ndarray) -> list[np.ndarray]:
+    """The :data:`STARTS` poses of a coarse grid round the prior with the lowest robust cost
+    (the same soft-L1 loss the minimisation uses)."""
+    dx, dy, dyaw = np.meshgrid(GRID_XY_M, GRID_XY_M, GRID_YAW_RAD, indexing="ij")
+    poses = prior + np.stack([dx.ravel(), dy.ravel(), dyaw.ravel()], axis=1)
+    local = scan.origins + scan.ranges[:, None] * np.stack(
+        [np.cos(scan.angles), np.sin(scan.angles)], axis=1
+    )
+    costs = np.empty(len(poses))
+    for i in range(0, len(poses), 256):  # (chunk, beams, segments) at a time
+        p = poses[i : i + 256]
+        c, s = np.cos(p[:, 2]), np.sin(p[:, 2])
+        x = p[:, None, 0] + c[:, None] * local[None, :, 0] - s[:, None] * local[None, :, 1]
+        y = p[:, None, 1] + s[:, None] * local[None, :, 0] + c[:, None] * local[None, :, 1]
+        view = scan.origins.mean(axis=0)  # the scanner, in the base frame
+        vx = p[:, 0] + c * view[0] - s * view[1]
+        vy = p[:, 1] + s * view[0] + c * view[1]
+        views = np.repeat(np.stack([vx, vy], axis=1), len(local), axis=0)
+        d = _distances(np.stack([x, y], axis=-1).reshape(-1, 2), segments, views)
+        d = np.minimum(d, 10.0).reshape(len(p), -1)
+        z = (d / OUTLIER_SCALE_M) ** 2
+        costs[i : i + 256] = np.sum(2.0 * (np.sqrt(1.0 + z) - 1.0), axis=1)
+    return [poses[k] for k in np.argsort(costs)[:STARTS]]
+
+
+def _origins(scan: Scan, pose: Sequence[float]) -> np.ndarray:
+    """The beams' origins (N, 2) in the map frame at a base pose."""
+    x, y, yaw = pose
+    c, s = np.cos(yaw), np.sin(yaw)
+    return scan.origins @ np.array([[c, s], [-s, c]]) + (x, y)
 
 
 def check_scan(scan: Scan) -> Scan:
@@ -257,12 +303,12 @@ def localize(scan: Scan, segments: np.ndarray, prior: Sequence[float]) -> Locali
         raise PlanningError(f"localisation prior must be a finite (x, y, yaw), got {prior}")
 
     def residuals(pose: np.ndarray) -> np.ndarray:
-        return _distances(scan.points(pose), segments)
+        return np.minimum(_distances(scan.points(pose), segments, _origins(scan, pose)), 10.0)
 
     best = None
-    for dyaw in START_YAWS:
+    for start in _grid_starts(scan, segments, prior):
         fit = least_squares(
-            residuals, prior + (0.0, 0.0, dyaw), loss="soft_l1", f_scale=OUTLIER_SCALE_M,
+            residuals, start, loss="soft_l1", f_scale=OUTLIER_SCALE_M,
             x_scale=(0.1, 0.1, 0.05), xtol=1e-8, ftol=1e-10, max_nfev=200,
         )  # fmt: skip
         if best is None or fit.cost < best.cost:
@@ -273,6 +319,13 @@ def localize(scan: Scan, segments: np.ndarray, prior: Sequence[float]) -> Locali
         raise PlanningError(
             f"laser scan does not match the room map near the odometry pose (median end-point "
             f"distance {median * 100:.1f} cm)"
+        )
+    shift = float(np.hypot(*(best.x[:2] - prior[:2])))
+    turn = float(abs(np.arctan2(np.sin(best.x[2] - prior[2]), np.cos(best.x[2] - prior[2]))))
+    if shift > MAX_CORRECTION[0] or turn > MAX_CORRECTION[1]:
+        raise PlanningError(
+            f"laser scan does not match the room map near the odometry pose (best fit "
+            f"{shift * 100:.0f} cm, {np.degrees(turn):.0f} deg away)"
         )
     pose = best.x.copy()
     pose[2] = float(np.arctan2(np.sin(pose[2]), np.cos(pose[2])))

@@ -1,0 +1,212 @@
+"""Household execution: laser localisation, differential-drive base paths, base poses the arm
+reaches from, the §4 force rules as plan segments, and one end-to-end trial of the macro-ops
+learner through the harness."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from lfd_bench.exceptions import PlanningError
+from lfd_bench.geometry import Pose, mat_to_quat
+from lfd_bench.planning.plan import GuardedSegment, HandSegment
+from lfd_bench.suites.household.learner import force_rules as rules
+from lfd_bench.suites.household.learner.localization import (
+    MapRect,
+    Scan,
+    localize,
+    map_segments,
+    odometry_command,
+    odometry_prior,
+    simulated_scan,
+)
+from lfd_bench.suites.household.learner.mobile import (
+    DriveLimits,
+    FreeSpace,
+    choose_base_pose,
+    plan_drive,
+    sideways_speed,
+)
+
+# A 5 x 4 m room with a counter along the north wall, a table and a chair: the shapes of the
+# household room, as the planners' data.
+ROOM = (
+    MapRect(0.0, 2.05, 2.6, 0.05), MapRect(0.0, -2.05, 2.6, 0.05),
+    MapRect(2.55, 0.0, 0.05, 2.0), MapRect(-2.55, 0.0, 0.05, 2.0),
+    MapRect(0.8, 1.7, 1.0, 0.3), MapRect(-0.7, -0.9, 0.6, 0.4), MapRect(0.2, -0.9, 0.225, 0.225),
+)  # fmt: skip
+COUNTER, TABLE = ROOM[4], ROOM[5]
+BEAMS = np.radians(np.linspace(-90.0, 90.0, 61))  # the robot's 61-beam, 180 deg laser
+LIMITS = DriveLimits(max_speed=0.5, max_yaw_rate=1.0, max_accel=0.5, max_yaw_accel=0.5)
+
+
+# ------------------------------------------------------------------------------------------------
+# Localisation.
+# ------------------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_scan_matching_recovers_the_base_pose_from_a_perturbed_start(seed):
+    rng = np.random.default_rng(seed)
+    segments = map_segments(ROOM)
+    true = np.array([rng.uniform(-1.5, 1.5), rng.uniform(0.2, 0.9), rng.uniform(-np.pi, np.pi)])
+    scan = simulated_scan(segments, true, BEAMS, rng)  # 1 cm range noise
+    prior = odometry_prior(true, rng)
+    found = localize(scan, segments, prior)
+    assert np.hypot(*(prior[:2] - true[:2])) > 0.005 or abs(prior[2] - true[2]) > 0.002
+    assert np.hypot(*(found.pose[:2] - true[:2])) < 0.02
+    dyaw = np.arctan2(np.sin(found.pose[2] - true[2]), np.cos(found.pose[2] - true[2]))
+    assert abs(np.degrees(dyaw)) < 1.0
+
+
+def test_a_corrupt_or_short_scan_is_one_line_error():
+    segments = map_segments(ROOM)
+    scan = simulated_scan(segments, (0.0, 0.0, 0.0), BEAMS, None)
+    short = Scan(scan.origins[:10], scan.angles[:10], scan.ranges[:10])
+    with pytest.raises(PlanningError, match="laser scan too short: 10 valid returns of 10"):
+        localize(short, segments, (0.0, 0.0, 0.0))
+    bad = Scan(scan.origins, scan.angles, np.where(np.arange(61) == 3, -np.inf, scan.ranges))
+    with pytest.raises(PlanningError, match="corrupt"):
+        localize(bad, segments, (0.0, 0.0, 0.0))
+    wrong = Scan(scan.origins, scan.angles[:-1], scan.ranges)
+    with pytest.raises(PlanningError, match="malformed"):
+        localize(wrong, segments, (0.0, 0.0, 0.0))
+    far = simulated_scan(segments, (1.0, 0.5, 1.0), BEAMS, None)
+    with pytest.raises(PlanningError, match="does not match the room map"):
+        localize(far, segments, (-1.0, -1.5, -2.0))  # nowhere near: no fit
+
+
+def test_the_command_carries_the_localisation_error_into_the_world():
+    """Planning in the estimated frame: a base believed 3 cm off ends 3 cm off its target."""
+    true = np.array([0.5, 0.2, 0.3])
+    believed = true + (0.03, 0.0, 0.0)
+    target = np.array([1.0, 1.0, 1.2])
+    q_now = true  # the simulated base joints are the world pose
+    reached = odometry_command(q_now, believed, target)
+    assert np.allclose(odometry_command(q_now, true, target), target)
+    assert np.isclose(np.linalg.norm(reached[:2] - target[:2]), 0.03, atol=1e-9)
+
+
+# ------------------------------------------------------------------------------------------------
+# Base paths.
+# ------------------------------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def drive():
+    space = FreeSpace(ROOM, radius=0.35)
+    return space, plan_drive((1.5, 0.5, 0.0), (-1.8, -0.5, np.pi / 2), space, LIMITS)
+
+
+def test_base_path_never_moves_sideways_and_keeps_its_limits(drive):
+    space, d = drive
+    assert len(d.waypoints) > 2, "the table is in the way: the drive goes round it"
+    assert np.abs(sideways_speed(d.t, d.poses)).max() < 1e-6
+    v = np.linalg.norm(np.diff(d.poses[:, :2], axis=0), axis=1) / np.diff(d.t)
+    w = np.abs(np.diff(d.poses[:, 2])) / np.diff(d.t)
+    assert v.max() <= LIMITS.max_speed + 1e-6 and w.max() <= LIMITS.max_yaw_rate + 1e-6
+    acc = np.abs(np.diff(v)) / np.diff(d.t)[1:]
+    assert acc.max() <= LIMITS.max_accel * 1.05
+    assert (space.clearance_at(d.poses[:, :2]) >= space.clearance - 1e-6).all()
+    assert np.allclose(d.poses[-1], (-1.8, -0.5, np.pi / 2))
+    assert d.distance_m > np.hypot(3.3, 1.0)  # round, not through
+
+
+def test_a_drive_into_an_obstacle_is_refused():
+    space = FreeSpace(ROOM, radius=0.35)
+    with pytest.raises(PlanningError, match="from an obstacle"):
+        plan_drive((0.0, 0.0, 0.0), (-0.7, -0.9, 0.0), space, LIMITS)
+
+
+# ------------------------------------------------------------------------------------------------
+# Base poses the arm reaches from (ALBERT's arm, its own IK).
+# ------------------------------------------------------------------------------------------------
+
+
+def test_base_pose_at_the_counter_makes_the_grasp_reachable():
+    from lfd_bench.suites.household.learner.learner import _arm_planner
+    from lfd_bench.suites.household.robot import HOME_ARM as HOME
+
+    planner = _arm_planner("albert")
+    down = mat_to_quat(np.array([[1.0, 0, 0], [0, -1, 0], [0, 0, -1]]))  # fingers pointing down
+    grasp = Pose(np.array([0.4, 1.6, 0.97]), down)
+    pre = Pose(grasp.pos + (0, 0, 0.08), down)
+    space = FreeSpace(ROOM, radius=0.35)
+    base_adr = [planner.model.jnt_qposadr[planner.model.joint(f"albert/{j}/").id]
+                for j in ("base_x", "base_y", "base_yaw")]  # fmt: skip
+
+    def reach(base):
+        ref = planner.model.qpos0.copy()
+        ref[base_adr] = base
+        planner.set_reference(ref)
+        try:
+            return [planner.solve(p, np.array(HOME)) for p in (pre, grasp)]
+        except PlanningError:
+            return None
+
+    base, qs = choose_base_pose(COUNTER, np.array([grasp.pos[:2]]), space, np.array([0.6, 0]),
+                                reach)  # fmt: skip
+    assert space.free(base[:2])[0]
+    assert base[1] < COUNTER.cy - COUNTER.hy, "stands in front of the counter, in the room"
+    ref = planner.model.qpos0.copy()
+    ref[base_adr] = base
+    planner.set_reference(ref)
+    assert np.linalg.norm(planner.forward(qs[1]).pos - grasp.pos) < 1e-3
+    # An object beyond any arm's reach from the room side has no base pose.
+    with pytest.raises(PlanningError, match="from none of"):
+        choose_base_pose(COUNTER, np.array([[0.4, 2.6]]), space, np.array([0.6, 0]),
+                         lambda b: None, max_tries=5)  # fmt: skip
+
+
+# ------------------------------------------------------------------------------------------------
+# Force rules.
+# ------------------------------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def motion():
+    from lfd_bench.suites.household.learner.learner import _arm_planner
+    from lfd_bench.suites.household.robot import HOME_ARM as HOME
+
+    planner = _arm_planner("albert")
+    planner.set_reference(planner.model.qpos0.copy())
+    return rules.ArmMotion(planner, np.zeros(3), 0.8), np.array(HOME)
+
+
+def test_approach_and_place_are_guarded_on_the_wrist_sensor(motion):
+    m, q = motion
+    down = mat_to_quat(np.array([[1.0, 0, 0], [0, -1, 0], [0, 0, -1]]))
+    grasp = Pose(np.array([0.6, 0.0, 0.95]), down)
+    pre = Pose(grasp.pos + (0.0, 0.0, 0.08), down)
+    q_pre = m.planner.solve(pre, q)
+    seg = rules.approach(m, q_pre, pre, grasp)
+    assert isinstance(seg, GuardedSegment) and seg.sensor == "wrist_force"
+    assert np.allclose(seg.direction, (0.0, 0.0, 1.0)), "pushed back up against a downward move"
+    assert seg.threshold == rules.APPROACH_FORCE_N
+    end = m.planner.forward(seg.q[-1, 3:]).pos
+    assert np.isclose(end[2], grasp.pos[2] - rules.APPROACH_OVERSHOOT_M, atol=1e-3)
+    tcp = np.array([m.planner.forward(r[3:]).pos for r in seg.q])
+    speed = np.linalg.norm(np.diff(tcp, axis=0), axis=1) / np.diff(seg.t)
+    assert speed.max() <= rules.APPROACH_SPEED_M_S * 1.1
+    assert np.allclose(seg.q[:, :3], 0.0), "the base stays parked"
+    placed = rules.place(m, q_pre, pre, grasp)
+    assert isinstance(placed, GuardedSegment) and placed.direction == (0.0, 0.0, 1.0)
+    assert placed.threshold == rules.PLACE_FORCE_N
+    g = rules.grasp("tripod")
+    assert isinstance(g, HandSegment) and g.posture == "tripod"
+
+
+def test_transfer_is_chunked_by_direction_and_speed():
+    t = np.linspace(0.0, 3.0, 301)
+    up = np.stack([np.zeros(100), np.zeros(100), 0.2 * t[:100]], axis=1)
+    across = np.stack([0.5 * (t[100:250] - 1) / 1.5, np.zeros(150), np.full(150, 0.2)], axis=1)
+    down = np.stack([np.full(51, 0.5), np.zeros(51), 0.2 - 0.3 * (t[250:] - 2.5)], axis=1)
+    path = np.concatenate([up, across, down]) + np.random.default_rng(0).normal(0, 5e-4, (301, 3))
+    points, chunks = rules.chunk_transfer(t, path)
+    assert 3 <= len(chunks) <= 5, "an up, an across and a down, a corner piece or two at most"
+    ends = points[[c.end for c in chunks]]
+    assert np.allclose(ends[-1], path[-1], atol=0.02)
+    longest = max(chunks, key=lambda c: c.end - c.start)
+    assert np.isclose(longest.speed_m_s, 1 / 3, rtol=0.2), "the across move at its speed"
+    straight = rules.chunk_transfer(t[:100], up)[1]
+    assert len(straight) == 1
