@@ -281,6 +281,18 @@ def test_moved_objects_and_their_supports() -> None:
     assert support_of("cup", np.array([0.2, 2.9, 0.77]), saucer, SURFACES) == "unknown"
 
 
+def test_supports_from_the_room_furniture() -> None:
+    """The room's boxes are supports as they are: the tray on the counter is the higher top."""
+    room = pytest.importorskip("lfd_bench.suites.household.room")
+    boxes = (room.COUNTER, room.TRAY, room.TABLE.moved(room.table_pose()))
+    tray = np.array([*room.TRAY.center, room.TRAY.top + 0.01])
+    counter = np.array([room.COUNTER.center[0] - 0.5, room.COUNTER.center[1], room.COUNTER.top])
+    table = np.array([*room.table_pose().pos[:2], room.TABLE.top + 0.05])
+    assert support_of("cup", tray, {}, boxes) == "tray"
+    assert support_of("cup", counter, {}, boxes) == "counter"
+    assert support_of("cup", table, {}, boxes) == "table"
+
+
 def test_tree_has_pick_and_place_per_action_with_chained_conditions() -> None:
     an = analyse(synthetic(2), SURFACES)
     tree = build_tree(an, "set-table")

@@ -11,14 +11,15 @@ per-grasp stages on corrected intervals, types and objects.
 Which object: the one whose recognised pose (``camera/object/<name>/pose``) moved between just
 before the grasp and just after the release, by more than :data:`MOVED_M`. What it stood on: an
 object under it (a saucer: within :data:`STACK_XY_M` across and up to :data:`STACK_Z_M` below),
-else the highest of the given :class:`Surface` tops under it (counter, table, shelf: the room's
-furniture, passed in by the caller), else ``"unknown"``.
+else the highest of the given supports' tops under it (:class:`Support`: the room's furniture,
+``room.Box`` counter, tray, table top, shelf, passed in by the caller), else ``"unknown"``.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
+from typing import Protocol
 
 import numpy as np
 
@@ -55,19 +56,32 @@ above it (an origin at the object's centre or top) to stand on it."""
 UNKNOWN = "unknown"
 
 
+class Support(Protocol):
+    """Anything a thing can stand on: a name, a top height (m) and a footprint test. The
+    room's furniture (``lfd_bench.suites.household.room.Box``: counter, tray, table top, shelf)
+    is one; :class:`Surface` is a plain axis-aligned one."""
+
+    name: str
+    top: float
+
+    def contains(self, xy: np.ndarray, margin: float = 0.0) -> bool: ...
+
+
 @dataclass(frozen=True)
 class Surface:
     """A horizontal support: name, top height (m) and its footprint [xmin, xmax] x [ymin, ymax]."""
 
     name: str
-    top_z: float
+    top: float
     xmin: float
     xmax: float
     ymin: float
     ymax: float
 
-    def under(self, pos: np.ndarray) -> bool:
-        return bool(self.xmin <= pos[0] <= self.xmax and self.ymin <= pos[1] <= self.ymax)
+    def contains(self, xy: np.ndarray, margin: float = 0.0) -> bool:
+        x, y = float(xy[0]), float(xy[1])
+        return bool(self.xmin - margin <= x <= self.xmax + margin
+                    and self.ymin - margin <= y <= self.ymax + margin)  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -103,7 +117,7 @@ class Analysis:
 
     pre: Preprocessed
     actions: tuple[ActionAnalysis, ...]
-    surfaces: tuple[Surface, ...] = field(default_factory=tuple)
+    surfaces: tuple[Support, ...] = field(default_factory=tuple)
 
 
 def _rest_pose(s: Stream, t0: float, t1: float, nearest: float) -> np.ndarray | None:
@@ -146,7 +160,7 @@ def support_of(
     name: str,
     pos: np.ndarray,
     others: Mapping[str, np.ndarray | None],
-    surfaces: Sequence[Surface],
+    surfaces: Sequence[Support],
 ) -> str:
     """What an object at ``pos`` stands on: another object right under it, else the highest
     surface top under it, else :data:`UNKNOWN`."""
@@ -158,10 +172,10 @@ def support_of(
             return other
     tops = [
         s for s in surfaces
-        if s.under(pos) and s.top_z - SURFACE_ABOVE_M <= pos[2] <= s.top_z + SURFACE_BELOW_M
+        if s.contains(pos[:2]) and s.top - SURFACE_ABOVE_M <= pos[2] <= s.top + SURFACE_BELOW_M
     ]  # fmt: skip
     if tops:
-        return max(tops, key=lambda s: s.top_z).name
+        return max(tops, key=lambda s: s.top).name
     return UNKNOWN
 
 
@@ -179,7 +193,7 @@ Fk = Callable[[np.ndarray, np.ndarray], np.ndarray]
 def analyse_interval(
     pre: Preprocessed,
     interval: GraspInterval,
-    surfaces: Sequence[Surface] = (),
+    surfaces: Sequence[Support] = (),
     grasp_type: str | None = None,
     obj: str | None = None,
     fingertips: Fk | None = None,
@@ -237,7 +251,7 @@ def _has_hand() -> bool:
 def analyse_intervals(
     pre: Preprocessed,
     intervals: Sequence[GraspInterval],
-    surfaces: Sequence[Surface] = (),
+    surfaces: Sequence[Support] = (),
     grasp_types: Sequence[str | None] | None = None,
     objects: Sequence[str | None] | None = None,
     fingertips: Fk | None = None,
@@ -256,7 +270,7 @@ def analyse_intervals(
 
 def analyse(
     demo: Demonstration,
-    surfaces: Sequence[Surface] = (),
+    surfaces: Sequence[Support] = (),
     fingertips: Fk | None = None,
     palm_of: Callable[[np.ndarray], np.ndarray] | None = None,
 ) -> Analysis:
