@@ -79,6 +79,33 @@ class ObjectSpec:
 
 
 @dataclass(frozen=True)
+class FixtureSpec:
+    """A static body of the scene file moved per trial (a table set up anew in a room): offsets
+    from its pose in the scene file, drawn uniformly like an object's."""
+
+    body: str
+    """Name of a body of the scene file (attached to the world, no joints)."""
+    range_x: tuple[float, float] = (0.0, 0.0)
+    range_y: tuple[float, float] = (0.0, 0.0)
+    yaw: tuple[float, float] = (0.0, 0.0)
+    """Uniform yaw offset range (rad) about the body's origin."""
+    demo_offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    """Offset (x, y, yaw) used when the demonstrator sets the scene up."""
+
+
+@dataclass(frozen=True)
+class BaseStartSpec:
+    """Where a mobile robot's base starts (world x, y, yaw), drawn per trial."""
+
+    pos: tuple[float, float, float]
+    """Nominal (x, y, yaw) of the base frame in the world (m, m, rad)."""
+    range_x: tuple[float, float] = (0.0, 0.0)
+    range_y: tuple[float, float] = (0.0, 0.0)
+    range_yaw: tuple[float, float] = (0.0, 0.0)
+    demo_offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+
+@dataclass(frozen=True)
 class TaskSpec:
     """A task, as loaded from its TOML file."""
 
@@ -111,6 +138,11 @@ class TaskSpec:
     """``[perception] position_noise``: std (m) of the oracle's per-axis position error, for a
     task whose paper's sensor the benchmark does not model (used when no noise is asked for on
     the command line)."""
+    fixtures: tuple[FixtureSpec, ...] = ()
+    """``[[fixtures]]``: bodies of the scene file placed anew per trial."""
+    base_start: BaseStartSpec | None = None
+    """``[base_start]``: where a mobile robot's base starts; None: at the robot's home (0, 0, 0
+    on its base joints)."""
 
     def object(self, name: str) -> ObjectSpec:
         for obj in self.objects:
@@ -210,6 +242,49 @@ def _parse_object(table: dict[str, Any], where: str) -> ObjectSpec:
     )
 
 
+def _triple(value: Any, where: str, key: str) -> tuple[float, float, float]:
+    if not (
+        isinstance(value, list)
+        and len(value) == 3
+        and all(isinstance(v, int | float) and not isinstance(v, bool) for v in value)
+    ):
+        raise InvalidTaskFileError(f"{where}: {key!r} must be [x, y, yaw]")
+    return float(value[0]), float(value[1]), float(value[2])
+
+
+def _check_fields(table: dict[str, Any], known: set[str], where: str) -> None:
+    unknown = set(table) - known
+    if unknown:
+        raise InvalidTaskFileError(
+            f"{where}: unknown fields {sorted(unknown)}; valid: {sorted(known)}"
+        )
+
+
+def _parse_fixture(table: dict[str, Any], where: str) -> FixtureSpec:
+    body = _require(table, "body", str, where + " [[fixtures]]")
+    where = f"{where} fixture {body!r}"
+    _check_fields(table, {"body", "range_x", "range_y", "yaw", "demo_offset"}, where)
+    return FixtureSpec(
+        body=body,
+        range_x=_pair(table.get("range_x", [0.0, 0.0]), where, "range_x"),
+        range_y=_pair(table.get("range_y", [0.0, 0.0]), where, "range_y"),
+        yaw=_pair(table.get("yaw", [0.0, 0.0]), where, "yaw"),
+        demo_offset=_triple(table.get("demo_offset", [0.0, 0.0, 0.0]), where, "demo_offset"),
+    )
+
+
+def _parse_base_start(table: dict[str, Any], where: str) -> BaseStartSpec:
+    where = f"{where} [base_start]"
+    _check_fields(table, {"pos", "range_x", "range_y", "range_yaw", "demo_offset"}, where)
+    return BaseStartSpec(
+        pos=_triple(_require(table, "pos", list, where), where, "pos"),
+        range_x=_pair(table.get("range_x", [0.0, 0.0]), where, "range_x"),
+        range_y=_pair(table.get("range_y", [0.0, 0.0]), where, "range_y"),
+        range_yaw=_pair(table.get("range_yaw", [0.0, 0.0]), where, "range_yaw"),
+        demo_offset=_triple(table.get("demo_offset", [0.0, 0.0, 0.0]), where, "demo_offset"),
+    )
+
+
 PERCEPTION_MODES = ("vision", "depth", "features", "oracle")
 PLACEMENTS = ("random", "demonstrated")
 
@@ -278,6 +353,11 @@ def _task_from_toml(raw: dict[str, Any], where: str, path: Path) -> TaskSpec:
             raise InvalidTaskFileError(
                 f"{where}: object {obj.name!r} rests in unknown {obj.rests_in!r}"
             )
+    fixtures = tuple(_parse_fixture(f, where) for f in raw.get("fixtures", []))
+    bodies = [f.body for f in fixtures]
+    if len(set(bodies)) != len(bodies):
+        raise InvalidTaskFileError(f"{where}: duplicate fixture bodies in {bodies}")
+    base_start = _parse_base_start(raw["base_start"], where) if "base_start" in raw else None
     task_id = _require(raw, "id", str, where)
     if task_id.count("/") != 1 or not task_id.rsplit("-v", 1)[-1].isdigit():
         raise InvalidTaskFileError(f"{where}: id {task_id!r} must look like 'suite/name-v1'")
@@ -302,6 +382,8 @@ def _task_from_toml(raw: dict[str, Any], where: str, path: Path) -> TaskSpec:
         placement=str(raw.get("placement", "random")),
         variant_of=raw.get("variant_of"),
         changelog=tuple(raw.get("changelog", ())),
+        fixtures=fixtures,
+        base_start=base_start,
     )
 
 

@@ -14,6 +14,42 @@ from lfd_bench.geometry import Pose, yaw_quat
 from lfd_bench.tasks import ObjectSpec, TaskSpec
 
 Placement = dict[str, Pose]
+"""Start poses by name: each rigid object's (by its name) and, for a task that moves them, each
+fixture's offset from its scene-file pose (``@<body>``, :func:`fixture_key`) and the mobile
+base's world pose (:data:`BASE_KEY`). Keys starting with ``@`` are never object names."""
+BASE_KEY = "@base"
+
+
+def fixture_key(body: str) -> str:
+    """The placement key of a fixture (a scene body moved per trial)."""
+    return f"@{body}"
+
+
+def object_poses(placement: Placement) -> Placement:
+    """Only the objects' start poses (fixtures and the base left out)."""
+    return {k: v for k, v in placement.items() if not k.startswith("@")}
+
+
+def _setup_poses(task: TaskSpec, rng: np.random.Generator | None) -> Placement:
+    """Fixture offsets and the base's start pose: drawn (rng given) or the demonstration's."""
+    out: Placement = {}
+    for fix in task.fixtures:
+        if rng is None:
+            dx, dy, dyaw = fix.demo_offset
+        else:
+            dx, dy, dyaw = (rng.uniform(*fix.range_x), rng.uniform(*fix.range_y),
+                            rng.uniform(*fix.yaw))  # fmt: skip
+        out[fixture_key(fix.body)] = Pose(np.array([dx, dy, 0.0]), yaw_quat(dyaw))
+    start = task.base_start
+    if start is not None:
+        x, y, yaw = start.pos
+        if rng is None:
+            ox, oy, oyaw = start.demo_offset
+        else:
+            ox, oy, oyaw = (rng.uniform(*start.range_x), rng.uniform(*start.range_y),
+                            rng.uniform(*start.range_yaw))  # fmt: skip
+        out[BASE_KEY] = Pose(np.array([x + ox, y + oy, 0.0]), yaw_quat(yaw + oyaw))
+    return out
 _MAX_DRAWS = 1000
 _MAX_RESTARTS = 20
 """Whole placements tried afresh when an object finds no room beside the ones drawn before it
@@ -43,8 +79,8 @@ def sample_placement(task: TaskSpec, rng: np.random.Generator) -> Placement:
         return demo_placement(task)
     for _ in range(_MAX_RESTARTS):
         out = _try_placement(task, rng)
-        if out is not None:
-            return out
+        if out is not None:  # fixtures and the base after the objects: older tasks draw as before
+            return {**out, **_setup_poses(task, rng)}
     raise InvalidTaskFileError(  # a task file whose ranges cannot be satisfied
         f"{task.source}: cannot place its objects without overlap in {_MAX_RESTARTS} attempts "
         f"of {_MAX_DRAWS} draws each"
@@ -71,8 +107,9 @@ def _try_placement(task: TaskSpec, rng: np.random.Generator) -> Placement | None
 
 
 def demo_placement(task: TaskSpec) -> Placement:
-    """The scene the demonstrator teaches in: nominal poses shifted by each ``demo_offset``."""
-    return {
+    """The scene the demonstrator teaches in: nominal poses shifted by each ``demo_offset``
+    (objects, fixtures and the base alike)."""
+    objects = {
         o.name: Pose(
             np.array([o.pos[0] + o.demo_offset[0], o.pos[1] + o.demo_offset[1], o.pos[2]]),
             yaw_quat(o.demo_offset[2]),
@@ -80,6 +117,7 @@ def demo_placement(task: TaskSpec) -> Placement:
         for o in task.rigid_objects
         if o.rests_in is None
     }
+    return {**objects, **_setup_poses(task, None)}
 
 
 def particle_lattice(

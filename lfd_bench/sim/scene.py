@@ -23,7 +23,7 @@ from lfd_bench.exceptions import UnknownNameError
 from lfd_bench.geometry import Pose, yaw_quat
 from lfd_bench.sim.bodies import prefixed_root, subtree_mask
 from lfd_bench.sim.markers import add_marker
-from lfd_bench.sim.placement import particle_lattice
+from lfd_bench.sim.placement import BASE_KEY, fixture_key, particle_lattice
 from lfd_bench.sim.robots import RobotSpec, get_robot
 from lfd_bench.sim.servo import IntegralAction
 from lfd_bench.tasks import ObjectSpec, TaskSpec
@@ -256,6 +256,15 @@ class Scene:
             for name in self.rigid_names
             if mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, f"{name}/inside") >= 0
         }
+        # Fixtures (scene bodies the task moves per trial): their pose in the scene file.
+        self.fixture_bodies = {f.body: m.body(f.body).id for f in task.fixtures}
+        for body, bid in self.fixture_bodies.items():
+            if m.body_jntnum[bid] or m.body_parentid[bid] != 0:
+                raise ValueError(f"fixture {body!r} must be a body of the world without joints")
+        self._fixture_nominal = {
+            b: Pose(m.body_pos[i].copy(), m.body_quat[i].copy())
+            for b, i in self.fixture_bodies.items()
+        }
         self.start_poses: dict[str, Pose] = {}
         self.peak_height: dict[str, float] = {}
         self._clear_log()
@@ -297,8 +306,13 @@ class Scene:
         self.data.ctrl[self.fixed_act] = self.fixed_values
         self.data.ctrl[self.hand_acts] = self.robot.hand.posture("open")
         self.demonstrator.reset(self)
+        for body in self.fixture_bodies:
+            self.set_fixture_offset(body, placement.get(fixture_key(body), Pose.identity()))
+        if BASE_KEY in placement:
+            self.set_base_pose(placement[BASE_KEY])
         for name, pose in placement.items():
-            self.set_object_pose(name, pose)
+            if not name.startswith("@"):
+                self.set_object_pose(name, pose)
         for obj in self.task.rigid_objects:
             if obj.rests_in is not None:
                 self.set_object_pose(obj.name, self.nest_pose(placement[obj.rests_in]))
@@ -442,6 +456,32 @@ class Scene:
         self.data.qpos[self.arm_qpos] = q
         self.data.qvel[self.arm_dof] = 0.0
         self.data.ctrl[self.arm_act] = q
+
+    def set_fixture_offset(self, body: str, offset: Pose) -> None:
+        """Move a fixture to its scene-file pose shifted by ``offset`` (x, y and yaw about the
+        body's origin, in the world): a change of the model, so call it before ``mj_forward``."""
+        nominal = self._fixture_nominal[body]
+        bid = self.fixture_bodies[body]
+        moved = Pose(nominal.pos + offset.pos, offset.quat) @ Pose(np.zeros(3), nominal.quat)
+        self.model.body_pos[bid] = moved.pos
+        self.model.body_quat[bid] = moved.quat
+
+    def fixture_pose(self, body: str) -> Pose:
+        """A fixture's current world pose."""
+        bid = self.fixture_bodies[body]
+        return Pose(self.data.xpos[bid].copy(), self.data.xquat[bid].copy())
+
+    def set_base_pose(self, pose: Pose) -> None:
+        """Put a mobile robot's base at a world pose (x, y and the yaw of ``pose``), at rest,
+        its servos holding it there."""
+        if not self.robot.base_joints:
+            raise ValueError(f"robot {self.robot.name!r} has no mobile base")
+        heading = pose.rotation[:, 0]
+        q = np.array([pose.pos[0], pose.pos[1], np.arctan2(heading[1], heading[0])])
+        n = len(q)
+        self.data.qpos[self.arm_qpos[:n]] = q
+        self.data.qvel[self.arm_dof[:n]] = 0.0
+        self.data.ctrl[self.arm_act[:n]] = q
 
     def arm_q(self) -> np.ndarray:
         return self.data.qpos[self.arm_qpos].copy()
