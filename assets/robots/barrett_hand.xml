@@ -52,6 +52,8 @@
   Named sites for grasp mapping: `pinch` (the TCP: where the fingertips of a two-finger precision
   grasp meet, 0.19 m out on the tool axis) and `palm` (the centre of the palm face, where a power
   grasp's object rests).
+  Finger links: capsules r = 0.010 m (20 mm thick links, approx.): at spread 0 the open fingers
+  leave 0.10 - 0.02 = 0.08 m between F3 and F1/F2, the widest prismatic grasp.
   Finger links: friction 1.0 (rubber-coated links, as the PR2 pads), priority 1 so the hand's
   friction and solref win over the object's, condim 4 with torsional friction 0.02 so a held
   cylinder does not pivot (as pr2_gripper.xml's pads).
@@ -104,6 +106,10 @@
       <site name="palm" pos="0 0 0.091"/>
       <site name="palm_touch" type="cylinder" size="0.046 0.006" pos="0 0 0.091"/>
       <site name="pinch" pos="0 0 0.19"/>
+      <!-- Centre of a circular grasp at 60 deg spread: equidistant (0.0686 m) from the three
+           proximal joints, (0, 0.05) and (-+0.0683, -0.025), so 1.86 cm towards F1/F2; an
+           object up to 0.0686 - 0.010 = 0.058 m in radius fits between the open fingers. -->
+      <site name="circle" pos="0 -0.0186 0.15"/>
 
       <!-- F1: knuckle at x = -0.025 on the knuckle plane (0.025 + 0.0252); spreads towards -x. -->
       <body name="f1_knuckle" pos="-0.025 0 0.0502" gravcomp="1">
@@ -113,11 +119,11 @@
         <body name="f1_prox" pos="0 -0.05 0.0339" gravcomp="1">
           <inertial mass="0.07" pos="0 0 0.035" diaginertia="3e-5 3e-5 5e-6"/>
           <joint name="f1_prox" class="proximal"/>
-          <geom class="finger" size="0.012" fromto="0 0 0 0 0 0.0699" rgba="0.75 0.75 0.78 1"/>
+          <geom class="finger" size="0.010" fromto="0 0 0 0 0 0.0699" rgba="0.75 0.75 0.78 1"/>
           <body name="f1_dist" pos="0 0 0.0699" gravcomp="1">
             <inertial mass="0.05" pos="0 0 0.022" diaginertia="1.2e-5 1.2e-5 3e-6"/>
             <joint name="f1_dist" class="distal"/>
-            <geom class="finger" size="0.011" fromto="0 0 0 0 0 0.039" rgba="0.75 0.75 0.78 1"/>
+            <geom class="finger" size="0.010" fromto="0 0 0 0 0 0.040" rgba="0.75 0.75 0.78 1"/>
             <site name="f1_tip" type="box" size="0.014 0.014 0.014" pos="0 0 0.036"/>
           </body>
         </body>
@@ -131,11 +137,11 @@
         <body name="f2_prox" pos="0 -0.05 0.0339" gravcomp="1">
           <inertial mass="0.07" pos="0 0 0.035" diaginertia="3e-5 3e-5 5e-6"/>
           <joint name="f2_prox" class="proximal"/>
-          <geom class="finger" size="0.012" fromto="0 0 0 0 0 0.0699" rgba="0.75 0.75 0.78 1"/>
+          <geom class="finger" size="0.010" fromto="0 0 0 0 0 0.0699" rgba="0.75 0.75 0.78 1"/>
           <body name="f2_dist" pos="0 0 0.0699" gravcomp="1">
             <inertial mass="0.05" pos="0 0 0.022" diaginertia="1.2e-5 1.2e-5 3e-6"/>
             <joint name="f2_dist" class="distal"/>
-            <geom class="finger" size="0.011" fromto="0 0 0 0 0 0.039" rgba="0.75 0.75 0.78 1"/>
+            <geom class="finger" size="0.010" fromto="0 0 0 0 0 0.040" rgba="0.75 0.75 0.78 1"/>
             <site name="f2_tip" type="box" size="0.014 0.014 0.014" pos="0 0 0.036"/>
           </body>
         </body>
@@ -148,11 +154,11 @@
         <body name="f3_prox" pos="0 -0.05 0.0339" gravcomp="1">
           <inertial mass="0.07" pos="0 0 0.035" diaginertia="3e-5 3e-5 5e-6"/>
           <joint name="f3_prox" class="proximal"/>
-          <geom class="finger" size="0.012" fromto="0 0 0 0 0 0.0699" rgba="0.75 0.75 0.78 1"/>
+          <geom class="finger" size="0.010" fromto="0 0 0 0 0 0.0699" rgba="0.75 0.75 0.78 1"/>
           <body name="f3_dist" pos="0 0 0.0699" gravcomp="1">
             <inertial mass="0.05" pos="0 0 0.022" diaginertia="1.2e-5 1.2e-5 3e-6"/>
             <joint name="f3_dist" class="distal"/>
-            <geom class="finger" size="0.011" fromto="0 0 0 0 0 0.039" rgba="0.75 0.75 0.78 1"/>
+            <geom class="finger" size="0.010" fromto="0 0 0 0 0 0.040" rgba="0.75 0.75 0.78 1"/>
             <site name="f3_tip" type="box" size="0.014 0.014 0.014" pos="0 0 0.036"/>
           </body>
         </body>

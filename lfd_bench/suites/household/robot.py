@@ -83,10 +83,14 @@ beam hits nothing, which the reader maps to NaN."""
 
 TOUCH_SENSORS = ("touch_f1", "touch_f2", "touch_f3", "touch_palm")
 
-# Folded in front of the torso, the hand 0.35 m ahead of the platform's centre at z = 1.05,
-# pointing forward and down (tool axis 45 deg below the horizontal), above counter height and
-# clear of the platform and the column (tests/test_household_models.py checks it).
-HOME = (0.0, 0.0, 0.0, 1.9, 0.0, -1.24, 0.0)
+HOME_ARM = (0.0, 0.0, 0.0, 1.9, 0.0, -1.24, 0.0)
+"""The arm's home (rad): upper arm upright, forearm 19 deg below the horizontal, the hand
+pointing straight down with the TCP 0.47 m ahead of the platform's centre and 0.82 m above the
+floor (0.17 m past the platform's rim): clear of the platform and the column
+(tests/test_household_models.py checks it), above a 0.75 m table top."""
+HOME = (0.0, 0.0, 0.0, *HOME_ARM)
+"""Home of the plan vector: the base joints (x, y, yaw; a task's ``[base_start]`` sets them),
+then the arm's."""
 
 ALBERT = register_robot(
     RobotSpec(
