@@ -238,6 +238,14 @@ def test_tripod_is_three_groups_at_the_tripod_spread() -> None:
     assert best_grouping(np.array([[1.0, 1.0], [1.0, 1.0]])) == ((0,), (1,))
 
 
+def test_lateral_pinch_encloses_the_index_its_pad_does_not_sense() -> None:
+    tips = np.array([[0.05, 0.0, 0.08], [0.05, -0.03, 0.08], [0.02, -0.03, 0.06],
+                     [0.02, -0.03, 0.05], [0.02, -0.03, 0.04]])  # fmt: skip
+    m = map_grasp("lateral_pinch", tips, np.array([3.0, 0.0, 0.0, 0.0, 0.0]), PALM)
+    assert m.fingers == ("thumb", "index") and m.posture == "precision"
+    assert m.robot_fingers["F3"] == ("thumb",) and m.robot_fingers["F1"] == ("index",)
+
+
 def test_power_grasp_puts_the_robot_palm_at_the_fixed_transform() -> None:
     from lfd_bench.geometry import quat_to_mat
     from lfd_bench.suites.household.learner.grasp_mapping import POWER_PALM_AXES

@@ -246,14 +246,22 @@ class MappedGrasp:
         return out
 
 
+SIDE_CONTACTS: dict[str, tuple[str, ...]] = {"lateral_pinch": ("index",)}
+"""Fingers a grasp type encloses without pressing on their fingertip pad (so no fingertip
+sensor sees them): the lateral pinch presses the thumb against the side of the index's middle
+phalanx (Cutkosky 1989, Fig. 4)."""
+
+
 def enclosed_fingers(grasp_type: str, mean_forces: np.ndarray) -> tuple[str, ...]:
-    """Fingers in the grasp: those pressing; the type's prototype contacts if fewer than two
-    press (a weak sensor must not turn a tripod into a one-finger grasp)."""
-    measured = contact_pattern(mean_forces)
-    if measured.sum() >= 2:
-        return tuple(f for f, c in zip(FINGERS, measured, strict=True) if c)
-    proto = PROTOTYPES[grasp_type].contacts
-    return tuple(f for f, c in zip(FINGERS, proto, strict=True) if c)
+    """Fingers in the grasp: those pressing, with the type's side contacts
+    (:data:`SIDE_CONTACTS`); the type's prototype contacts if fewer than two press (a weak
+    sensor must not turn a tripod into a one-finger grasp)."""
+    measured = set(np.asarray(FINGERS)[contact_pattern(mean_forces)])
+    measured |= set(SIDE_CONTACTS.get(grasp_type, ()))
+    if len(measured) < 2:
+        proto = PROTOTYPES[grasp_type].contacts
+        measured |= {f for f, c in zip(FINGERS, proto, strict=True) if c}
+    return tuple(f for f in FINGERS if f in measured)
 
 
 def map_grasp(
