@@ -427,3 +427,18 @@ def test_bad_input_is_one_line(spoil, message: str) -> None:  # noqa: ANN001
         analyse(spoil(synthetic(0)))
     assert "\n" not in str(err.value)
     assert FINGERS  # the finger order the messages use
+
+
+def test_interpret_corrects_then_builds_the_tree() -> None:
+    from lfd_bench.suites.household.learner.supervisor import interpret
+
+    demo = synthetic(3)
+    truth = [dict(t) for t in demo.meta["truth/actions"]]
+    truth[2]["grasp_type"] = "tripod"  # the person says the fork was held in a tripod
+    result = interpret(replace(demo, meta={**demo.meta, "truth/actions": truth}), SURFACES)
+    assert result.review is not None and dict(result.review.counts)["grasp_types"] == 1
+    assert result.metrics()["corrections"] == 1.0
+    assert result.analysis.actions[2].grasp_type == "tripod"
+    assert "grasp_op(fork,tripod)" in result.tree.listing()
+    plain = interpret(demo, SURFACES, supervised=False)
+    assert plain.review is None and plain.metrics() == {}

@@ -140,3 +140,41 @@ def corrected_analysis(analysis: Any, rev: Review, **kwargs: Any) -> Any:
         grasp_types=[h.grasp_type for h in rev.corrected],
         objects=[h.obj for h in rev.corrected], **kwargs,
     )  # fmt: skip
+
+
+@dataclass(frozen=True)
+class Interpretation:
+    """A demonstration interpreted for programming: the (corrected) analysis, its
+    macro-operator tree, and the supervisor's review (None where there was no supervisor: the
+    record holds no truth to check against)."""
+
+    analysis: Any
+    tree: Any
+    review: Review | None
+
+    def metrics(self) -> dict[str, float]:
+        return self.review.metrics() if self.review is not None else {}
+
+
+def interpret(
+    demo: Any,
+    supports: Sequence[Any] = (),
+    supervised: bool = True,
+    tol_s: float = TOL_S,
+    **kwargs: Any,
+) -> Interpretation:
+    """§3-§5 in one call: analyse the demonstration, let the scripted supervisor correct the
+    hypotheses against ``demo.meta["truth/actions"]`` (where ``supervised`` and the record holds
+    them), re-analyse with the corrections and build the macro-operator tree (named after the
+    task). Keyword arguments go to :func:`.analysis.analyse` (fingertips, palm_of)."""
+    from lfd_bench.suites.household.learner.analysis import analyse
+    from lfd_bench.suites.household.learner.macro_ops import build_tree
+
+    analysis = analyse(demo, supports, **kwargs)
+    rev = None
+    truth = demo.meta.get("truth/actions") if supervised else None
+    if truth is not None:
+        rev = review(hypotheses_of(analysis), truth, tol_s)
+        if rev.total:
+            analysis = corrected_analysis(analysis, rev, **kwargs)
+    return Interpretation(analysis, build_tree(analysis, demo.task), rev)
