@@ -442,3 +442,16 @@ def test_interpret_corrects_then_builds_the_tree() -> None:
     assert "grasp_op(fork,tripod)" in result.tree.listing()
     plain = interpret(demo, SURFACES, supervised=False)
     assert plain.review is None and plain.metrics() == {}
+
+
+def test_grasp_relative_to_the_object_does_not_depend_on_where_it_stood() -> None:
+    shift = np.array([0.25, -0.15, 0.0])
+    moved = [replace(a, start=tuple(np.add(a.start, shift))) for a in TABLE_SETTING]
+    here = analyse(synthetic(0), SURFACES).actions
+    there = analyse(make_demo(moved, seed=1), SURFACES).actions
+    for a, b in zip(here, there, strict=True):
+        assert a.mapped is not None and b.mapped is not None
+        assert a.mapped.hand_pose_object is not None and b.mapped.hand_pose_object is not None
+        assert np.linalg.norm(b.pose_before[:3] - a.pose_before[:3] - shift) < 0.01
+        gap = np.linalg.norm(a.mapped.hand_pose_object[:3] - b.mapped.hand_pose_object[:3])
+        assert gap < 0.015  # the fused wrist's error (about 1 cm) is what is left

@@ -54,6 +54,10 @@ SURFACE_BELOW_M = 0.3
 """An object's origin may be up to 2 cm below a surface top (recognition error) and up to 30 cm
 above it (an origin at the object's centre or top) to stand on it."""
 UNKNOWN = "unknown"
+GRASP_POSE_S = 0.15
+"""The wrist pose of the grasp is its mean over this long after the grasp instant (fingers
+closed, the object not yet lifted: a person lifts 0.2-0.4 s after the grip force builds up,
+Johansson and Westling 1984)."""
 
 
 class Support(Protocol):
@@ -91,7 +95,8 @@ class ActionAnalysis:
     ``obj`` is None when no recognised object moved; ``pose_before``/``pose_after`` the object's
     rest poses (7,) before the grasp and after the release; ``t_contact_table`` the put-down's
     external-force onset (None: none found); ``static`` the window (s) the type and mapping read;
-    ``mean_glove`` (22,), ``mean_forces`` (5,), ``wrist`` (7,) their means there."""
+    ``mean_glove`` (22,), ``mean_forces`` (5,) their means there; ``wrist`` (7,) the fused
+    wrist just after the grasp instant (:data:`GRASP_POSE_S`)."""
 
     interval: GraspInterval
     phases: tuple[Phase, ...]
@@ -208,7 +213,9 @@ def analyse_interval(
     t0, t1 = t0 + margin, t1 - margin
     glove = _mean(pre.glove, pre.t, t0, t1)
     forces = _mean(pre.forces, pre.t, t0, t1)
-    wrist = _mean(pre.wrist, pre.t, t0, t1)
+    # the hand's pose where it took hold, before the lift: the object then still stood at its
+    # rest pose before the grasp, so the two give the grasp relative to the object
+    wrist = _mean(pre.wrist, pre.t, interval.t_grasp, interval.t_grasp + GRASP_POSE_S)
     wrist[3:] /= np.linalg.norm(wrist[3:])
     contacts = contact_pattern(forces)
     classified = classify(glove, contacts)
@@ -223,12 +230,7 @@ def analyse_interval(
             s_before = support_of(name, before, {k: v[0] for k, v in poses.items()}, surfaces)
         if after is not None:
             s_after = support_of(name, after, {k: v[1] for k, v in poses.items()}, surfaces)
-    obj_pose = None
-    if name is not None and name in pre.objects:
-        obj_pose = _rest_pose(pre.objects[name], t0, t1, 0.5 * (t0 + t1))
-        if obj_pose is None or (before is not None and
-                                np.linalg.norm(obj_pose[:3] - wrist[:3]) > 0.3):  # fmt: skip
-            obj_pose = before
+    obj_pose = before
     mapped = None
     if fingertips is not None or palm_of is not None or _has_hand():
         mapped = map_demonstrated_grasp(gtype, glove, wrist, forces, obj_pose,
