@@ -98,6 +98,16 @@ def test_segmentation_finds_every_grasp_on_synthetic_streams(seed: int) -> None:
     assert score.accuracy == 1.0
 
 
+@pytest.mark.parametrize(("force_noise", "glove_noise"), [(0.5, 0.005), (0.03, 0.1)])
+def test_segmentation_under_heavy_sensor_noise(force_noise: float, glove_noise: float) -> None:
+    """Ten times the default pad noise (its clipped floor is 1 N summed) or 6 degrees of glove
+    noise per sample: still every grasp, nothing from the two blips."""
+    cfg = SynthConfig(force_noise=force_noise, glove_noise=glove_noise, blips=[0.3, 6.2])
+    demo = make_demo(TABLE_SETTING, seed=5, cfg=cfg)
+    score = segmentation_accuracy(segment(preprocess(demo)), demo.meta["truth/actions"])
+    assert (score.hits, score.spurious) == (len(TABLE_SETTING), 0), score
+
+
 def test_segmentation_on_recorded_demonstration() -> None:
     demo = recorded()
     found = segment(preprocess(demo))

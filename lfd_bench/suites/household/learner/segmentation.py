@@ -29,7 +29,7 @@ from typing import Any
 import numpy as np
 
 from lfd_bench.exceptions import InvalidDemoFileError
-from lfd_bench.suites.household.learner.preprocess import Preprocessed
+from lfd_bench.suites.household.learner.preprocess import Preprocessed, lowpass
 from lfd_bench.suites.household.streams import GLOVE_JOINTS
 
 FORCE_ON_N = 1.0
@@ -53,7 +53,13 @@ REFINE_S = 0.3
 MIN_PEAK_RAD_S = 0.5
 """Least flexion speed (norm over the flexion sensors, rad/s) that counts as finger motion; the
 actual threshold is the larger of this and :data:`NOISE_FACTOR` times the record's median."""
-NOISE_FACTOR = 6.0
+NOISE_FACTOR = 3.0
+"""The flexion speed's noise is the norm of 11 nearly independent noisy rates, so its spread is
+narrow about its median (a chi distribution with 11 degrees of freedom: its 99.9th percentile is
+under twice the median); three times the record's median speed is motion, not noise."""
+CONTACT_CUTOFF_HZ = 5.0
+"""The summed force is low-passed at this (zero-phase) before the threshold: a grip builds up
+over 0.1-0.2 s, so 5 Hz keeps its onset while it takes most of the five pads' summed noise."""
 LOW_FRACTION = 0.3
 """A velocity minimum must fall below this fraction of its peak (a wiggle on the flank is none)."""
 TOL_S = 0.15
@@ -97,19 +103,40 @@ class GraspInterval:
         }
 
 
+EDGE_S = 0.25
+"""The record's first and last 0.25 s of finger speed are not trusted: the zero-phase filter's
+start-up transient there looks like motion (about three time constants of the 6 Hz filter)."""
+
+
 def finger_speed(pre: Preprocessed) -> np.ndarray:
-    """Flexion speed (T,): the norm of the flexion sensors' velocity (rad/s)."""
-    return np.linalg.norm(pre.glove_vel[:, FLEXION], axis=1)
+    """Flexion speed (T,): the norm of the flexion sensors' velocity (rad/s), its untrusted
+    edges (:data:`EDGE_S`) set to the record's median."""
+    s = np.linalg.norm(pre.glove_vel[:, FLEXION], axis=1)
+    edge = min(len(s) // 4, int(round(EDGE_S * pre.hz)))
+    if edge:
+        s[:edge] = s[-edge:] = float(np.median(s))
+    return s
+
+
+def force_floor(force_sum: np.ndarray) -> float:
+    """The summed force's level with nothing held: the median of the samples below
+    :data:`FORCE_ON_N` (the pads' noise is clipped at zero, so it adds up to a positive
+    floor; the thresholds count from it)."""
+    quiet = force_sum[force_sum < FORCE_ON_N]
+    return float(np.median(quiet)) if len(quiet) else 0.0
 
 
 def contacts(force_sum: np.ndarray, t: np.ndarray) -> list[tuple[int, int]]:
-    """Sample index pairs (on, off) of the force threshold with hysteresis, merged and pruned."""
+    """Sample index pairs (on, off) of the force threshold with hysteresis (both levels above
+    the :func:`force_floor`), merged and pruned."""
+    floor = force_floor(force_sum)
+    on_n, off_n = FORCE_ON_N + floor, FORCE_OFF_N + floor
     out: list[list[int]] = []
     on = None
     for i, f in enumerate(force_sum):
-        if on is None and f > FORCE_ON_N:
+        if on is None and f > on_n:
             on = i
-        elif on is not None and f < FORCE_OFF_N:
+        elif on is not None and f < off_n:
             out.append([on, i])
             on = None
     if on is not None:
@@ -170,7 +197,7 @@ def segment(pre: Preprocessed) -> list[GraspInterval]:
     Raises :class:`InvalidDemoFileError` when there is no contact at all: a pick-and-place
     demonstration without one holds nothing to learn."""
     t = pre.t
-    fsum = pre.forces.sum(axis=1)
+    fsum = lowpass(pre.forces.sum(axis=1), pre.hz, CONTACT_CUTOFF_HZ)
     found = contacts(fsum, t)
     if not found:
         raise InvalidDemoFileError(
