@@ -10,8 +10,9 @@ rate segmentation works at):
 
 * tracker: its position error grows with the distance from the transmitter because the room's
   metal distorts the field: below 1.2 cm up to 1.2 m and up to 5 cm farther, after calibration
-  (Day, Murdoch and Dumas, J. Biomechanics 2000). :func:`tracker_sigma` is that error as a
-  standard deviation, 1.2 cm out to 1.2 m, rising linearly to 5 cm at 2.4 m and flat beyond.
+  (Day, Murdoch and Dumas, J. Biomechanics 2000, who measured out to about 2 m).
+  :func:`tracker_sigma` is that error as a standard deviation, 1.2 cm out to 1.2 m, rising
+  linearly to 5 cm at 2 m and flat beyond.
 * camera: a stereo estimate of the wrist point; its own error :data:`CAMERA_SIGMA_M` when seen
   at the instant, growing with the time since the nearest frame at the hand's speed bound
   :data:`HAND_SPEED_MS` (so a frame 100 ms old counts for little, and an occluded stretch for
@@ -59,12 +60,13 @@ WRIST_CUTOFF_HZ = 4.0
 TRACKER_NEAR_SIGMA_M = 0.012
 TRACKER_FAR_SIGMA_M = 0.05
 TRACKER_NEAR_M = 1.2
-TRACKER_FAR_M = 2.4
+TRACKER_FAR_M = 2.0
 """Tracker error model (Day et al. 2000, after calibration): < 1.2 cm to 1.2 m, up to 5 cm
-farther; 2.4 m, where it reaches 5 cm, is our reading of "farther" (twice the near range)."""
-CAMERA_SIGMA_M = 0.015
-"""Camera-head wrist estimate when the hand is in view (approx.: a stereo head at 1-2 m with a
-few pixels of hand-centre error; our choice, not from the paper)."""
+farther; 2 m, where it reaches 5 cm, is the far end of their measurements."""
+CAMERA_SIGMA_M = 0.01
+"""Camera-head wrist estimate when the hand is in view: stereo hand tracking at 1-2 m is good
+to a few mm up to about 1 cm (approx.; the reason §3 fuses it with the tracker); we take the
+upper end, a pessimistic confidence."""
 HAND_SPEED_MS = 1.0
 """Bound on hand speed used to age a camera frame: a frame dt old is off by up to 1 m/s * dt."""
 
