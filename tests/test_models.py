@@ -19,7 +19,7 @@ from model_checks import assert_random_control_is_clean, warnings_raised  # noqa
 from lfd_bench._resources import data_dir  # noqa: E402
 from lfd_bench.geometry import Pose, yaw_quat  # noqa: E402
 from lfd_bench.planning.ik import robot_ik  # noqa: E402
-from lfd_bench.sim.placement import sample_placement  # noqa: E402
+from lfd_bench.sim.placement import BASE_KEY, sample_placement  # noqa: E402
 from lfd_bench.sim.scene import scene_for  # noqa: E402
 from lfd_bench.tasks import registry  # noqa: E402
 
@@ -82,9 +82,14 @@ def test_reset_is_a_calm_start_state(task_id: str, seed: int) -> None:
     m, d = scene.model, scene.data
     robot = scene.robot
 
-    np.testing.assert_allclose(scene.arm_q(), robot.home_array, atol=HOME_JOINT_TOL)
+    home = robot.home_array.copy()
+    if BASE_KEY in placement:  # a mobile base starts where the task's [base_start] put it
+        start = placement[BASE_KEY]
+        heading = start.rotation[:, 0]
+        home[:3] = (start.pos[0], start.pos[1], np.arctan2(heading[1], heading[0]))
+    np.testing.assert_allclose(scene.arm_q(), home, atol=HOME_JOINT_TOL)
     if len(robot.arms) == 1:
-        home_tcp = robot_ik(robot.name).forward(robot.home_array).pos
+        home_tcp = robot_ik(robot.name).forward(home).pos
         np.testing.assert_allclose(scene.tcp_pose().pos, home_tcp, atol=HOME_TCP_TOL)
     for arm in range(len(robot.arms)):
         tcp_z = scene.tcp_pose(arm).rotation[:, 2]
@@ -95,7 +100,7 @@ def test_reset_is_a_calm_start_state(task_id: str, seed: int) -> None:
         assert opening == pytest.approx(scene.stroke, abs=1e-3), "gripper should start open"
     if hasattr(scene.human, "weld"):
         assert not d.eq_active[scene.human.weld], "the teacher's hand weld is on outside a demo"
-    elif scene.human is not None:  # a filmed person (the motion-captured one adds no bodies)
+    elif getattr(scene.human, "grips", None) is not None:  # a filmed person's grip welds
         grips = list(scene.human.grips.values())
         assert not d.eq_active[grips].any(), "an observed hand's grip weld is on outside a demo"
 

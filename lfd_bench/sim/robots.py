@@ -118,10 +118,20 @@ class MobileBaseSpec:
     """rad/s the planners may ask of the yaw; None: ``max_speed``."""
     max_accel: float | None = None
     """m/s^2 (and rad/s^2 for yaw) the planners may ask of the base; None: no limit stated."""
+    xy_range: tuple[float, float] = (-10.0, 10.0)
+    """Set-point range (m) of the x and y servos (a servo needs a ctrlrange; a plan outside it is
+    refused by the executor)."""
+    yaw_range: tuple[float, float] = (-2 * np.pi, 2 * np.pi)
+    """Set-point range (rad) of the yaw servo: base paths keep their heading unwrapped within
+    two turns."""
 
     @property
     def joints(self) -> tuple[str, ...]:
         return ("base_x", "base_y", "base_yaw")
+
+    def ctrlrange(self, joint: str) -> tuple[float, float]:
+        """Set-point range of one base joint's servo."""
+        return self.yaw_range if joint == "base_yaw" else self.xy_range
 
     def gains(self, joint: str) -> tuple[float, float]:
         """(kp, kv) of one base joint's position servo."""

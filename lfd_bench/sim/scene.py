@@ -93,8 +93,9 @@ def attach_robot(arena: mjcf.RootElement, robot: RobotSpec) -> None:
             element = frame.add("joint", name=joint, type=kind, axis=axis)
             kp, kv = robot.base.gains(joint)
             arena.actuator.add(
-                "position", name=f"{robot.prefix}_{joint}", joint=element, kp=kp, kv=kv
-            )
+                "position", name=f"{robot.prefix}_{joint}", joint=element, kp=kp, kv=kv,
+                ctrlrange=robot.base.ctrlrange(joint),
+            )  # fmt: skip
 
 
 def _attach_object(arena: mjcf.RootElement, obj: ObjectSpec, instance: str) -> None:
@@ -245,6 +246,12 @@ class Scene:
             first = m.jnt_bodyid[m.joint(f"{robot.prefix}/{arm.joints[0]}").id]
             self.body_arm[np.flatnonzero(subtree_mask(m, int(first)))] = i
         self.geom_arm = self.body_arm[m.geom_bodyid]
+        # The robot's bodies (platform, arm, head, hands) and its hands' alone, for the
+        # contact log (robot-furniture collisions; impacts on objects from anything else).
+        self.robot_body = np.zeros(m.nbody, dtype=bool)
+        self.robot_body[np.flatnonzero(subtree_mask(m, prefixed_root(m, robot.prefix + "/")))] = True
+        self.hand_body = np.zeros(m.nbody, dtype=bool)
+        self.hand_body[self.gripper_bodies] = True
         self.geom_object = np.full(m.ngeom, -1, dtype=int)
         """Index into :attr:`rigid_names` of the object each geom belongs to, -1 for others."""
         self.rigid_names = [o.name for o in task.rigid_objects]
@@ -354,6 +361,15 @@ class Scene:
         self.tcp_samples: list[np.ndarray] = []
         """Every arm's TCP pose at each trace sample: (n_arms, 7) rows of position and w-x-y-z
         quaternion, for predicates that measure how well a Cartesian plan was followed."""
+        self.object_peak_force: dict[str, float] = {n: 0.0 for n in self.rigid_names}
+        """Each object's largest contact normal force (N) at any trace sample, from anything but
+        the robot's hands (an impact on crockery: set down too hard, knocked, dropped)."""
+        self.object_touched: dict[str, set[str]] = {n: set() for n in self.rigid_names}
+        """Names of the bodies each object touched at any trace sample (the floor's is
+        ``world``; another object's its name), hands left out."""
+        self.robot_touched: set[str] = set()
+        """Bodies outside the robot that a robot geom (links, platform or hand) touched at any
+        trace sample, objects left out (furniture, walls: a collision)."""
         self.tcp_reference: dict[int, tuple[np.ndarray, np.ndarray]] = {}
         """arm index -> (times (N,), poses (N, 7)): the TCP trajectory the running plan meant
         to follow, on the scene's clock (set by the executor from ``Plan.tcp_reference``)."""
@@ -378,6 +394,37 @@ class Scene:
         a, b = self.geom_arm[d.contact.geom[: d.ncon]].T
         if np.any((a >= 0) & (b >= 0) & (a != b)):
             self.arm_contacts += 1
+        self._log_contacts()
+
+    def _log_contacts(self) -> None:
+        """Peak contact forces on the objects and what touched what, at one trace sample."""
+        m, d = self.model, self.data
+        if not d.ncon:
+            return
+        force = np.zeros(6)
+        for i in range(d.ncon):
+            g1, g2 = int(d.contact.geom[i][0]), int(d.contact.geom[i][1])
+            b1, b2 = int(m.geom_bodyid[g1]), int(m.geom_bodyid[g2])
+            o1, o2 = int(self.geom_object[g1]), int(self.geom_object[g2])
+            r1, r2 = bool(self.robot_body[b1]), bool(self.robot_body[b2])
+            if (r1 and o2 < 0 and not r2) or (r2 and o1 < 0 and not r1):
+                other = b2 if r1 else b1
+                self.robot_touched.add(self._root_name(other))
+            for obj, other_geom, other_body in ((o1, g2, b2), (o2, g1, b1)):
+                if obj < 0 or self.hand_body[other_body]:
+                    continue
+                mujoco.mj_contactForce(m, d, i, force)
+                name = self.rigid_names[obj]
+                self.object_peak_force[name] = max(self.object_peak_force[name], float(force[0]))
+                oo = int(self.geom_object[other_geom])
+                self.object_touched[name].add(
+                    self.rigid_names[oo] if oo >= 0 else self._root_name(other_body)
+                )
+
+    def _root_name(self, body: int) -> str:
+        """A body's name for the logs: an object's name, else the body's own (``world`` for
+        the floor and static geoms of the scene file's worldbody)."""
+        return self.model.body(body).name or "world"
 
     def touched_objects(self, arm: int) -> tuple[str, ...]:
         """Objects whose geoms an arm's hand geoms touch now (from the current contacts)."""
