@@ -52,7 +52,12 @@ __all__ = [
 ]
 
 ENTRY_POINT_GROUP = "lfd_bench.suites"
-BUILTIN = ("lfd_bench.suites.kinesthetic", "lfd_bench.suites.oip", "lfd_bench.suites.keyframe")
+BUILTIN = (
+    "lfd_bench.suites.kinesthetic",
+    "lfd_bench.suites.oip",
+    "lfd_bench.suites.keyframe",
+    "lfd_bench.suites.household",
+)
 """Packages of the built-in suites; each defines ``SUITE``."""
 
 Figures = Callable[..., list[Path]]

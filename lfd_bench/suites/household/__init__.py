@@ -1,0 +1,33 @@
+"""The ``household`` suite: service tasks programmed by a human demonstration with a data glove.
+
+Ehrenmann, Zöllner, Rogalla and Dillmann (2002), "Programming service tasks in household
+environments by human demonstration": a person lays a table wearing a data glove, a magnetic
+tracker and fingertip force sensors, watched by a camera head (§3); the demonstration is
+segmented into grasps and moves, each grasp classified in Cutkosky's taxonomy, and abstracted
+into macro operators (§3-4), corrected interactively by the user (§5), mapped to the robot
+ALBERT (a 7-DoF arm with a Barrett hand on a mobile platform) and executed (§6).
+
+Modules: :mod:`.streams` (the demonstration's stream contract), :mod:`.robot` (ALBERT),
+:mod:`.room` (the room as data), :mod:`.predicates` (our success criteria: the paper states
+none), :mod:`.demonstrator` (the glove-wearing person), :mod:`.learner` (the ``macro-ops``
+learner and the ``hand-replay`` baseline).
+"""
+
+from lfd_bench.suites import MetricColumn, Suite
+
+SUITE = Suite(
+    name="household",
+    title="Household macro operators from a data glove (Ehrenmann et al. 2002)",
+    learners=("macro-ops", "hand-replay"),
+    paper_seed=20020925,
+    columns=(
+        MetricColumn("placement_error_mm", "Place err", None, ".1f", "mm"),
+        MetricColumn("peak_impact_n", "Impact", None, ".1f", "N"),
+        MetricColumn("execution_time_s", "Execution", None, ".1f", "s"),
+    ),
+    modules=(
+        "lfd_bench.suites.household.robot",
+        "lfd_bench.suites.household.predicates",
+        "lfd_bench.suites.household.demonstrator",
+    ),
+)

@@ -1,0 +1,129 @@
+"""Success predicates of the household tasks: the table laid for one person, the groceries put away.
+
+Ehrenmann, Zöllner, Rogalla and Dillmann (2002) judge their experiment only as "proving the
+feasibility" (§6): they publish no success rate and no criterion. The definitions here are ours,
+stricter than the proximity checks of table-setting benchmarks (RLBench ``set_the_table``,
+BEHAVIOR's ``ontop``/``nextto``), and every clause has its own failure reason:
+
+``table_laid``: every item within ``max_offset`` (m) of its place-setting position
+(:func:`lfd_bench.suites.household.room.place_setting` for this trial's table pose), the cup
+within ``cup_on_saucer`` (m) of the saucer's centre and touching it, every item upright
+(``max_tilt_deg``) and let go of, nothing dropped (no item ever touched the floor), nothing
+"broken" (no contact normal force on an item above ``max_impact_n`` from anything but the
+robot's hand, at any trace sample), and the robot never touched the furniture or walls.
+
+``groceries_unpacked``: every grocery on the shelf (inside its area, resting at its height),
+upright, let go of, never on the floor, the robot clear of the furniture.
+
+The trial's logs come from :meth:`lfd_bench.sim.scene.Scene.sample` (25 Hz): ``object_touched``,
+``object_peak_force``, ``robot_touched``, ``tilt_samples``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from lfd_bench.evaluation.success import Outcome, hands_released, predicate, tilt_deg
+from lfd_bench.sim.scene import Scene
+from lfd_bench.suites.household import room
+
+FLOOR = "world"
+"""The floor's body in the logs (the scene file's static geoms sit on the world body)."""
+ALLOWED_ROBOT_CONTACTS = frozenset()
+"""Bodies the robot may touch: none. The base rides its planar joints and its wheels are visual,
+so it never touches the floor; a hand setting an item down touches the item only."""
+
+
+def _table_pose(scene: Scene):  # noqa: ANN202 - a Pose
+    if "table" in getattr(scene, "fixture_bodies", {}):
+        return scene.fixture_pose("table")
+    from lfd_bench.geometry import Pose
+
+    bid = scene.model.body("table").id
+    return Pose(scene.data.xpos[bid].copy(), scene.data.xquat[bid].copy())
+
+
+def _common_why(scene: Scene, items: list[str], max_tilt_deg: float,
+                max_impact_n: float | None) -> str | None:  # fmt: skip
+    """The clauses both predicates share, in order: dropped, broken, upright, let go of, the
+    robot clear of the furniture."""
+    for item in items:
+        if FLOOR in scene.object_touched.get(item, set()):
+            return f"{item} dropped on the floor"
+    if max_impact_n is not None:
+        for item in items:
+            if scene.object_peak_force.get(item, 0.0) > max_impact_n:
+                return f"{item} hit with {scene.object_peak_force[item]:.0f} N (broken)"
+    for item in items:
+        if tilt_deg(scene, item) > max_tilt_deg:
+            return f"{item} not upright ({tilt_deg(scene, item):.0f} deg)"
+    if not hands_released(scene):
+        return "hand never let go"
+    hit = sorted(scene.robot_touched - ALLOWED_ROBOT_CONTACTS - set(scene.rigid_names))
+    if hit:
+        return f"robot collided with {', '.join(hit)}"
+    return None
+
+
+@predicate
+def table_laid(
+    scene: Scene,
+    plate: str,
+    saucer: str,
+    cup: str,
+    glass: str,
+    max_offset: float,
+    cup_on_saucer: float,
+    max_tilt_deg: float,
+    max_impact_n: float,
+) -> Outcome:
+    """The place setting laid (see the module docstring for the clauses and their order)."""
+    items = [plate, saucer, cup, glass]
+    targets = room.place_setting(_table_pose(scene))
+    roles = {"plate": plate, "saucer": saucer, "cup": cup, "glass": glass}
+    metrics: dict[str, float] = {}
+    for role, name in roles.items():
+        pos = scene.object_pose(name).pos
+        metrics[f"{role}_error_m"] = float(np.linalg.norm(pos[:2] - targets[role]))
+    cup_xy = scene.object_pose(cup).pos[:2]
+    saucer_xy = scene.object_pose(saucer).pos[:2]
+    metrics["cup_saucer_offset_m"] = float(np.linalg.norm(cup_xy - saucer_xy))
+    metrics["placement_error_mm"] = 1000.0 * float(
+        np.mean([metrics[f"{r}_error_m"] for r in roles if r != "cup"])
+    )
+    metrics["peak_impact_n"] = max(scene.object_peak_force.get(i, 0.0) for i in items)
+    why = _common_why(scene, items, max_tilt_deg, max_impact_n)
+    if why is not None:
+        return False, why, metrics
+    for role in ("plate", "saucer", "glass"):
+        if metrics[f"{role}_error_m"] > max_offset:
+            return False, f"{roles[role]} {metrics[f'{role}_error_m'] * 100:.1f} cm from its place", metrics
+    if metrics["cup_saucer_offset_m"] > cup_on_saucer or saucer not in scene.object_touched.get(cup, set()):
+        return False, f"{cup} not on the {saucer}", metrics
+    return True, None, metrics
+
+
+@predicate
+def groceries_unpacked(
+    scene: Scene,
+    items: list[str],
+    max_tilt_deg: float,
+    height_tolerance: float,
+) -> Outcome:
+    """Every grocery on the cupboard shelf, upright, let go of, nothing dropped, the robot clear
+    of the furniture."""
+    metrics: dict[str, float] = {}
+    on_shelf = 0
+    for item in items:
+        pos = scene.object_pose(item).pos
+        if room.SHELF.contains(pos[:2]) and abs(pos[2] - room.SHELF_TOP) <= height_tolerance:
+            on_shelf += 1
+    metrics["on_shelf"] = float(on_shelf)
+    why = _common_why(scene, list(items), max_tilt_deg, None)
+    if why is not None:
+        return False, why, metrics
+    for item in items:
+        pos = scene.object_pose(item).pos
+        if not room.SHELF.contains(pos[:2]) or abs(pos[2] - room.SHELF_TOP) > height_tolerance:
+            return False, f"{item} not on the shelf", metrics
+    return True, None, metrics
