@@ -52,7 +52,7 @@ from lfd_bench.sim.camera_noise import (
     run_calibration_offset,
 )
 from lfd_bench.sim.depth_noise import KINECT_V1, DepthNoise
-from lfd_bench.sim.placement import demo_placement
+from lfd_bench.sim.placement import demo_placement, fixture_key
 from lfd_bench.sim.scene import Scene
 from lfd_bench.tasks import PERCEPTION_MODES
 
@@ -88,15 +88,19 @@ class OraclePerception:
         pass
 
     def localize(self, scene: Scene, rng: np.random.Generator) -> dict[str, Pose]:
+        """Every rigid object's pose, then every fixture's (a table the task moves per trial,
+        under its placement key ``@<body>``), each with the same noise."""
         out = {}
         for obj in scene.task.rigid_objects:
-            true = scene.object_pose(obj.name)
-            noise = (
-                rng.normal(0.0, self.position_noise, size=3) if self.position_noise else np.zeros(3)
-            )
-            dyaw = rng.normal(0.0, self.yaw_noise) if self.yaw_noise else 0.0
-            out[obj.name] = Pose(true.pos + noise, (Pose(np.zeros(3), yaw_quat(dyaw)) @ true).quat)
+            out[obj.name] = self._noisy(scene.object_pose(obj.name), rng)
+        for fixture in scene.task.fixtures:
+            out[fixture_key(fixture.body)] = self._noisy(scene.fixture_pose(fixture.body), rng)
         return out
+
+    def _noisy(self, true: Pose, rng: np.random.Generator) -> Pose:
+        noise = rng.normal(0.0, self.position_noise, size=3) if self.position_noise else np.zeros(3)
+        dyaw = rng.normal(0.0, self.yaw_noise) if self.yaw_noise else 0.0
+        return Pose(true.pos + noise, (Pose(np.zeros(3), yaw_quat(dyaw)) @ true).quat)
 
 
 class VisionPerception:
