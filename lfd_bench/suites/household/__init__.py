@@ -29,5 +29,7 @@ SUITE = Suite(
         "lfd_bench.suites.household.robot",
         "lfd_bench.suites.household.predicates",
         "lfd_bench.suites.household.demonstrator",
+        "lfd_bench.suites.household.learner.learner",
+        "lfd_bench.suites.household.learner.replay",
     ),
 )
