@@ -88,6 +88,8 @@ RELEASE_UP_M = 0.08
 TRANSFER_REACH_M = 0.3
 """The part of the demonstrated transfer within this distance of the put-down is followed (in
 chunks) after the drive: the approach to the place as the person made it."""
+REPLAY_STEP_M = 0.05
+"""The replay baseline's transfer keeps a point every this many metres (no chunking)."""
 TRANSFER_SPEED_M_S = 0.2
 """Fastest a transfer chunk is executed (m/s): the person's carrying speed is faster than a
 careful robot's."""
@@ -635,7 +637,11 @@ class TrialPlanner:
         self._why: Counter[str] = Counter()
         try:
             pose, qs = choose_base_pose(
-                support.rect, targets, space, sweet, lambda b: self.reach(b, poses, q_init),
+                support.rect,
+                targets,
+                space,
+                sweet,
+                lambda b: self.reach(b, poses, q_init),
                 max_tries=max_tries,
             )
         except PlanningError as exc:
@@ -828,7 +834,8 @@ def pick(tp: TrialPlanner, action: PickPlace, obj: Pose, yaw_symmetry: int = 1) 
 
 
 def place(tp: TrialPlanner, action: PickPlace, grasp_in_object: Pose, yaw_symmetry: int = 1,
-          follow_transfer: bool = True, guarded: bool = True) -> None:  # fmt: skip
+          follow_transfer: bool = True, guarded: bool = True, chunked: bool = True,
+          ) -> None:  # fmt: skip
     """Drive to the target support, follow the chunked transfer, lower (guarded), open,
     retract, tuck. A round object may be put down turned about its axis (the hand then comes
     from where the robot can stand)."""
@@ -851,7 +858,7 @@ def place(tp: TrialPlanner, action: PickPlace, grasp_in_object: Pose, yaw_symmet
         hand = goal_obj @ grasp_in_object
         above = Pose(hand.pos + (0.0, 0.0, ABOVE_PLACE_M), hand.quat)
         release = backed_off(hand, RELEASE_BACK_M, RELEASE_UP_M)
-        waypoints = transfer_waypoints(action, frame, above) if follow_transfer else []
+        waypoints = transfer_waypoints(action, frame, above, chunked) if follow_transfer else []
         poses = [*(p for p, _ in waypoints), above, hand, release]
         try:
             base, qs = tp.base_for(support, poses, tp.q_arm, max_tries=BASE_TRIES)
@@ -881,10 +888,11 @@ def place(tp: TrialPlanner, action: PickPlace, grasp_in_object: Pose, yaw_symmet
     tp.joint_move("tuck", tp.tuck)
 
 
-def transfer_waypoints(action: PickPlace, frame: Pose, above: Pose
+def transfer_waypoints(action: PickPlace, frame: Pose, above: Pose, chunked: bool = True
                        ) -> list[tuple[Pose, float]]:  # fmt: skip
     """The demonstrated transfer's end, chunked by direction and speed (§4), as hand poses
-    ending at ``above`` (the put-down's start), each with its chunk's speed."""
+    ending at ``above`` (the put-down's start), each with its chunk's speed; unchunked
+    (``chunked=False``, the replay baseline): every resampled point, at the path's speed."""
     tr = np.asarray(action.transfer, dtype=float)
     if len(tr) < 3:
         return [(above, rules.MOVE_SPEED_M_S)]
@@ -894,6 +902,14 @@ def transfer_waypoints(action: PickPlace, frame: Pose, above: Pose
     t, p = tr[first:, 0], points[first:]
     if len(t) < 3:
         return [(above, rules.MOVE_SPEED_M_S)]
+    if not chunked:
+        t, resampled = rules.resample_path(t, p, REPLAY_STEP_M)
+        speeds = np.linalg.norm(np.diff(resampled, axis=0), axis=1) / np.maximum(np.diff(t), 1e-6)
+        out = [(Pose(above.pos + resampled[0], above.quat), rules.MOVE_SPEED_M_S)]
+        out += [(Pose(above.pos + r, above.quat), float(np.clip(v, 0.03, TRANSFER_SPEED_M_S)))
+                for r, v in zip(resampled[1:], speeds, strict=True)]  # fmt: skip
+        out[-1] = (above, out[-1][1])
+        return out
     resampled, chunks = rules.chunk_transfer(t, p)
     out = [(Pose(above.pos + resampled[0], above.quat), rules.MOVE_SPEED_M_S)]
     for c in chunks:

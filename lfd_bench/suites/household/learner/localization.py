@@ -332,6 +332,78 @@ def localize(scan: Scan, segments: np.ndarray, prior: Sequence[float]) -> Locali
     return Localization(pose, median, len(scan.ranges))
 
 
+FIXTURE_GRID_XY_M = np.arange(-0.2, 0.201, 0.04)
+FIXTURE_GRID_YAW_RAD = np.radians(np.arange(-15.0, 15.01, 3.0))
+"""Offsets from a fixture's nominal pose searched first (a table set up anew within 20 cm and
+15 degrees of where the map has it)."""
+MIN_FIXTURE_BEAMS = 6
+"""Fewest beams that must land on the fixture's outlines for its pose to count as seen."""
+
+
+@dataclass(frozen=True)
+class FixtureFix:
+    """Where a movable piece of furniture was seen, or that it was not."""
+
+    pose: np.ndarray | None
+    """(x, y, yaw) of the fixture's frame in the map frame; None where too few beams hit it."""
+    beams: int
+    """Beams whose end points lie on its outlines at that pose."""
+
+
+def _moved_segments(local: np.ndarray, pose: Sequence[float]) -> np.ndarray:
+    c, s = np.cos(pose[2]), np.sin(pose[2])
+    rot = np.array([[c, s], [-s, c]])
+    return local @ rot + np.asarray(pose[:2])
+
+
+def locate_fixture(
+    scan: Scan,
+    base_pose: Sequence[float],
+    static: np.ndarray,
+    fixture_local: np.ndarray,
+    nominal: Sequence[float],
+) -> FixtureFix:
+    """Where a movable fixture (a table with its chairs, outlines ``fixture_local`` in its own
+    frame) stands, from the beams of a scan taken at the (estimated) ``base_pose``: the fixture
+    pose near ``nominal`` that puts the beams the static map does not explain on its outlines
+    (the same likelihood-field fit as :func:`localize`, the static map's segments kept so its
+    beams stay explained whatever the fixture's pose)."""
+    scan = check_scan(scan)
+    points = scan.points(base_pose)
+    views = _origins(scan, base_pose)
+    unexplained = _distances(points, static, views) > OUTLIER_SCALE_M
+    if unexplained.sum() < MIN_FIXTURE_BEAMS:
+        return FixtureFix(None, int(unexplained.sum()))
+    points, views = points[unexplained], views[unexplained]
+
+    def residuals(pose: np.ndarray) -> np.ndarray:
+        return np.minimum(_distances(points, _moved_segments(fixture_local, pose), views), 1.0)
+
+    nominal = np.asarray(nominal, dtype=float)
+    dx, dy, dyaw = np.meshgrid(FIXTURE_GRID_XY_M, FIXTURE_GRID_XY_M, FIXTURE_GRID_YAW_RAD,
+                               indexing="ij")  # fmt: skip
+    grid = nominal + np.stack([dx.ravel(), dy.ravel(), dyaw.ravel()], axis=1)
+
+    def cost(pose: np.ndarray) -> float:
+        z = (residuals(pose) / OUTLIER_SCALE_M) ** 2
+        return float(np.sum(2.0 * (np.sqrt(1.0 + z) - 1.0)))
+
+    costs = np.array([cost(g) for g in grid])
+    best = None
+    for start in grid[np.argsort(costs)[:STARTS]]:
+        fit = least_squares(
+            residuals, start, loss="soft_l1", f_scale=OUTLIER_SCALE_M,
+            x_scale=(0.1, 0.1, 0.05), max_nfev=200,
+        )  # fmt: skip
+        if best is None or fit.cost < best.cost:
+            best = fit
+    assert best is not None
+    on = int(np.sum(residuals(best.x) < OUTLIER_SCALE_M))
+    if on < MIN_FIXTURE_BEAMS:
+        return FixtureFix(None, on)
+    return FixtureFix(best.x.copy(), on)
+
+
 def odometry_prior(true_pose: Sequence[float], rng: np.random.Generator) -> np.ndarray:
     """Where dead reckoning believes the base is: the true pose plus :data:`ODOMETRY_NOISE`."""
     return np.asarray(true_pose, dtype=float) + rng.normal(0.0, ODOMETRY_NOISE)
