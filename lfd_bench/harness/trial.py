@@ -24,7 +24,7 @@ from lfd_bench.harness.results import TrialResult
 from lfd_bench.learners.base import PlanningContext, Skill, get_learner, skill_from_dict
 from lfd_bench.perception.localize import Perception, get_perception, pose_errors
 from lfd_bench.sim.executor import Executor, Trace
-from lfd_bench.sim.placement import demo_placement, sample_placement
+from lfd_bench.sim.placement import demo_placement, object_poses, sample_placement
 from lfd_bench.sim.scene import Scene, scene_for
 from lfd_bench.tasks import get_task
 
@@ -192,7 +192,7 @@ def displacements(scene: Scene) -> dict[str, float]:
     """How far (m, across the table) each object starts from where it was demonstrated: the
     spread of a split, as the OIP paper reports it ("the minimum amount of translation across all
     objects and trials was 1.8 cm, the maximum was 26.7 cm", Huang et al. 2017, §VII-B)."""
-    demo = demo_placement(scene.task)
+    demo = object_poses(demo_placement(scene.task))  # fixtures and the base are no objects
     return {
         f"displacement_m/{name}": float(np.linalg.norm(scene.start_poses[name].pos[:2] - p.pos[:2]))
         for name, p in demo.items()
