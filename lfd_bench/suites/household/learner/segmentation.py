@@ -49,7 +49,14 @@ over roughly its last 0.5 s, Jeannerod 1984)."""
 SEARCH_AFTER_S = 0.6
 """How far after a release crossing the opening motion may peak."""
 REFINE_S = 0.3
-"""A velocity minimum farther than this from the force crossing is not taken as the instant."""
+"""How far before a release crossing the opening motion may peak, and after it the hand may
+start opening."""
+CONTACT_LAG_S = 0.6
+"""How long after the force onset the closing motion may peak and, after its peak, come to rest
+(the fingertips may touch during the approach, before the hand closes; closing to a stable grip
+takes 0.3-0.6 s: Johansson and Westling 1984, preload phase and grip-force rise), and how long
+before the force has gone the opening motion may have started (the pads unload while the hand
+opens)."""
 MIN_PEAK_RAD_S = 0.5
 """Least flexion speed (norm over the flexion sensors, rad/s) that counts as finger motion; the
 actual threshold is the larger of this and :data:`NOISE_FACTOR` times the record's median."""
@@ -60,8 +67,13 @@ under twice the median); three times the record's median speed is motion, not no
 CONTACT_CUTOFF_HZ = 5.0
 """The summed force is low-passed at this (zero-phase) before the threshold: a grip builds up
 over 0.1-0.2 s, so 5 Hz keeps its onset while it takes most of the five pads' summed noise."""
-LOW_FRACTION = 0.3
-"""A velocity minimum must fall below this fraction of its peak (a wiggle on the flank is none)."""
+LOW_FRACTION = 0.1
+"""A closing or opening motion has come to rest (or not yet started) where the flexion speed is
+below a tenth of its peak: the start of the velocity minimum; its lowest sample itself lies on
+the noise floor and is noise."""
+MINIMUM_FRACTION = 0.3
+"""Where the speed never falls that low, the first local minimum (the acceleration's - to +
+zero crossing) below this fraction of the peak is taken (a wiggle on the flank is none)."""
 TOL_S = 0.15
 """Tolerance for a found grasp or release instant to count as correct: 15 samples at the force
 rate, about the time the fingers take to build up grip after touching (our choice)."""
@@ -118,6 +130,12 @@ def finger_speed(pre: Preprocessed) -> np.ndarray:
     return s
 
 
+def closure_rate(pre: Preprocessed) -> np.ndarray:
+    """Sum of the flexion sensors' velocities (T,): positive while the hand closes, negative
+    while it opens (the speed alone cannot tell a grasp's closing from a release's opening)."""
+    return pre.glove_vel[:, FLEXION].sum(axis=1)
+
+
 def force_floor(force_sum: np.ndarray) -> float:
     """The summed force's level with nothing held: the median of the samples below
     :data:`FORCE_ON_N` (the pads' noise is clipped at zero, so it adds up to a positive
@@ -157,38 +175,52 @@ def _local_minima(s: np.ndarray) -> np.ndarray:
     return np.nonzero((d[:-1] < 0) & (d[1:] >= 0))[0] + 1
 
 
-def _grasp_instant(s: np.ndarray, t: np.ndarray, on: int, peak_min: float) -> int | None:
-    """The velocity minimum ending the closing motion around force onset ``on``, or None."""
+def _level(s: np.ndarray, peak: int, floor: float) -> float:
+    """Speed at which a closing or opening motion has died down: a tenth of its peak, but not
+    below twice the record's noise floor."""
+    return max(LOW_FRACTION * float(s[peak]), 2.0 * floor)
+
+
+def _grasp_instant(
+    s: np.ndarray, c: np.ndarray, t: np.ndarray, on: int, peak_min: float, floor: float
+) -> int | None:
+    """Where the closing motion around force onset ``on`` comes to rest (the start of the
+    velocity minimum after the closing peak), or None without a closing motion."""
     lo = int(np.searchsorted(t, t[on] - SEARCH_BEFORE_S))
-    hi = int(np.searchsorted(t, t[on] + REFINE_S))
+    hi = int(np.searchsorted(t, t[on] + CONTACT_LAG_S))
     if hi <= lo + 2:
         return None
-    peak = lo + int(np.argmax(s[lo:hi]))
+    peak = lo + int(np.argmax(np.where(c[lo:hi] > 0, s[lo:hi], 0.0)))  # the hand closing
     if s[peak] < peak_min:
         return None
-    end = min(len(s) - 1, int(np.searchsorted(t, t[on] + REFINE_S + SEARCH_AFTER_S)))
-    minima = _local_minima(s[peak : end + 1]) + peak
-    low = minima[s[minima] < LOW_FRACTION * s[peak]]
-    if len(low) == 0:
-        return None
-    return int(low[0])
+    end = min(len(s) - 1, int(np.searchsorted(t, t[peak] + CONTACT_LAG_S)))
+    low = np.nonzero(s[peak : end + 1] <= _level(s, peak, floor))[0]
+    if len(low):
+        return peak + int(low[0])
+    minima = _local_minima(s[peak : end + 1]) + peak  # no rest: the slowest point then
+    minima = minima[s[minima] < MINIMUM_FRACTION * s[peak]]
+    return int(minima[0]) if len(minima) else None
 
 
-def _release_instant(s: np.ndarray, t: np.ndarray, off: int, peak_min: float) -> int | None:
-    """The velocity minimum starting the opening motion around force offset ``off``, or None."""
+def _release_instant(
+    s: np.ndarray, c: np.ndarray, t: np.ndarray, off: int, peak_min: float, floor: float
+) -> int | None:
+    """Where the opening motion around force offset ``off`` starts (the end of the velocity
+    minimum before the opening peak), or None without an opening motion."""
     lo = int(np.searchsorted(t, t[off] - REFINE_S))
     hi = int(np.searchsorted(t, t[off] + SEARCH_AFTER_S))
     if hi <= lo + 2:
         return None
-    peak = lo + int(np.argmax(s[lo:hi]))
+    peak = lo + int(np.argmax(np.where(c[lo:hi] < 0, s[lo:hi], 0.0)))  # the hand opening
     if s[peak] < peak_min:
         return None
     start = max(0, int(np.searchsorted(t, t[off] - REFINE_S - SEARCH_BEFORE_S)))
+    low = np.nonzero(s[start : peak + 1] <= _level(s, peak, floor))[0]
+    if len(low):
+        return start + int(low[-1])
     minima = _local_minima(s[start : peak + 1]) + start
-    low = minima[s[minima] < LOW_FRACTION * s[peak]]
-    if len(low) == 0:
-        return None
-    return int(low[-1])
+    minima = minima[s[minima] < MINIMUM_FRACTION * s[peak]]
+    return int(minima[-1]) if len(minima) else None
 
 
 def segment(pre: Preprocessed) -> list[GraspInterval]:
@@ -205,16 +237,16 @@ def segment(pre: Preprocessed) -> list[GraspInterval]:
             f"{FORCE_ON_N} N for {MIN_CONTACT_S} s (peak {fsum.max():.2f} N)"
         )
     s = finger_speed(pre)
-    peak_min = max(MIN_PEAK_RAD_S, NOISE_FACTOR * float(np.median(s)))
+    c = closure_rate(pre)
+    floor = float(np.median(s))
+    peak_min = max(MIN_PEAK_RAD_S, NOISE_FACTOR * floor)
     out: list[GraspInterval] = []
     for on, off in found:
-        g = _grasp_instant(s, t, on, peak_min)
-        if g is None:
-            continue  # a force rise without the fingers closing: no grasp
-        if abs(t[g] - t[on]) > REFINE_S:
-            g = on
-        r = _release_instant(s, t, off, peak_min)
-        refined_r = r is not None and abs(t[r] - t[off]) <= REFINE_S and r > g
+        g = _grasp_instant(s, c, t, on, peak_min, floor)
+        if g is None or g >= off:
+            continue  # no closing motion, or a contact over before the hand closed: no grasp
+        r = _release_instant(s, c, t, off, peak_min, floor)
+        refined_r = r is not None and t[off] - CONTACT_LAG_S <= t[r] <= t[off] + REFINE_S and r > g
         r_i = r if refined_r and r is not None else off
         out.append(
             GraspInterval(
