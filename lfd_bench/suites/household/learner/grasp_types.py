@@ -19,7 +19,8 @@ design of hands for manufacturing tasks", IEEE Trans. Robotics and Automation 5(
 The flexion levels (0 open, 1 fully flexed) are scaled by the joints' approximate active ranges
 (:data:`FULL_FLEXION_RAD`). A measured grasp is the mean smoothed glove angles over the static
 grasp phase and the set of fingertips pressing more than :data:`CONTACT_N`. The distance is the
-RMS angle difference plus :data:`CONTACT_WEIGHT_RAD` per mismatched fingertip. It will confuse
+RMS angle difference plus :data:`CONTACT_WEIGHT_RAD` per mismatched fingertip (not for the
+wrapping power grasps, :data:`WRAPS`, whose pads may or may not touch). It will confuse
 neighbours (small vs medium wrap, thumb-3 vs thumb-4 finger): :func:`confusion` shows how much.
 """
 
@@ -119,8 +120,17 @@ def prototype_angles(name: str) -> np.ndarray:
     return np.array([a[n] for n in GLOVE_JOINTS])
 
 
+WRAPS = frozenset(CUTKOSKY[:5] + ("power_disk", "power_sphere"))
+"""Cutkosky's power prismatic (1-5) and power circular (10-11) grasps: the object is held by the
+palm and the fingers' inner surfaces, and whether the fingertip pads touch it too depends on its
+size (Cutkosky 1989: power grasps are "characterized by large areas of contact between the
+grasped object and the surfaces of the fingers and palm"). Their contact pattern is not
+compared; the posture decides among them and against the precision grasps, whose contact
+patterns are what the fingertips do."""
+
 _PROTO = np.stack([prototype_angles(n) for n in CUTKOSKY])
 _CONTACTS = np.array([PROTOTYPES[n].contacts for n in CUTKOSKY], dtype=bool)
+_COMPARED = np.array([n not in WRAPS for n in CUTKOSKY])
 
 
 @dataclass(frozen=True)
@@ -151,7 +161,7 @@ def classify(mean_angles: np.ndarray, contacts: np.ndarray) -> Classified:
     if a.shape != (len(GLOVE_JOINTS),) or c.shape != (len(FINGERS),):
         raise ValueError(f"classify needs (22,) angles and (5,) contacts, got {a.shape}, {c.shape}")
     rms = np.sqrt(np.mean((_PROTO[:, USED] - a[USED]) ** 2, axis=1))
-    d = rms + CONTACT_WEIGHT_RAD * np.sum(_CONTACTS != c, axis=1)
+    d = rms + CONTACT_WEIGHT_RAD * np.sum(_CONTACTS != c, axis=1) * _COMPARED
     k = int(np.argmin(d))
     return Classified(CUTKOSKY[k], float(d[k]), tuple(float(x) for x in d))
 
