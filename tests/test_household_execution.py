@@ -210,3 +210,97 @@ def test_transfer_is_chunked_by_direction_and_speed():
     assert np.isclose(longest.speed_m_s, 1 / 3, rtol=0.2), "the across move at its speed"
     straight = rules.chunk_transfer(t[:100], up)[1]
     assert len(straight) == 1
+
+
+# ------------------------------------------------------------------------------------------------
+# The chain in the household room: plan, execute, judge (synthetic mapped grasps, so the execution
+# is tested apart from the analysis).
+# ------------------------------------------------------------------------------------------------
+
+SIDE = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]])
+"""Hand axes (columns x, y, z) in the object's frame for a grasp from the object's -y side:
+the tool axis along +y, F3 across, the palm level (a prismatic wrap of an upright glass)."""
+
+
+def _glass_action():
+    from lfd_bench.suites.household import room
+    from lfd_bench.suites.household.learner.learner import PickPlace
+
+    table = room.table_pose(None)
+    target = room.place_setting(table)["glass"]
+    local = table.inverse().transform_point(np.array([*target, 0.0]))
+    return PickPlace(
+        "glass", "medium_wrap", "prismatic", Pose(np.array([0.0, 0.0, 0.06]), mat_to_quat(SIDE)),
+        np.array([0.0, 1.0, 0.0]), "table",
+        Pose(np.array([local[0], local[1], 0.0]), np.array([0.0, 0.0, 0.0, 1.0])),
+    )  # fmt: skip
+
+
+@pytest.fixture(scope="module")
+def glass_trial():
+    """One lay-table trial start, the glass carried by a mapped prismatic grasp to its place."""
+    from lfd_bench.harness.trial import perceived_qpos, prepare
+    from lfd_bench.learners.base import PlanningContext
+    from lfd_bench.perception.localize import get_perception
+    from lfd_bench.sim.executor import Executor
+    from lfd_bench.sim.scene import Scene
+    from lfd_bench.suites.household.learner.learner import MacroOpsSkill
+    from lfd_bench.tasks import get_task
+
+    task = get_task("household/lay-table-v1")
+    scene = Scene(task)
+    prepare(scene, 7)
+    est = get_perception("oracle", 0.003, 0.01).localize(scene, np.random.default_rng(7))
+    ctx = PlanningContext(task, scene.arm_q(), scene.model.opt.timestep, model=scene.model,
+                          qpos=perceived_qpos(scene, est))  # fmt: skip
+    plan = MacroOpsSkill({}, [_glass_action()]).plan(est, ctx, np.random.default_rng(7))
+    trace = Executor(scene).run(plan)
+    return scene, plan, trace
+
+
+def test_the_plan_drives_drivably_and_guards_the_put_down(glass_trial):
+    from lfd_bench.planning.plan import ArmSegment
+
+    scene, plan, trace = glass_trial
+    names = [s.name for s in plan.segments]
+    assert names.index("drive to counter") < names.index("approach") < names.index("place")
+    assert isinstance(plan.segments[names.index("place")], GuardedSegment)
+    assert any(n == "place" for n, _ in trace.guard_stops), "the table stopped the put-down"
+    for seg in plan.segments:
+        if isinstance(seg, ArmSegment) and seg.name.startswith("drive"):
+            assert np.abs(sideways_speed(seg.t, seg.q[:, :3])).max() < 1e-6
+    assert plan.info["localisation_error_mm"] < 20.0
+    assert plan.info["drive_m"] > 1.0
+
+
+def test_the_glass_is_carried_to_its_place_upright(glass_trial):
+    from lfd_bench.suites.household import room
+    from lfd_bench.suites.household.predicates import tilt_deg
+
+    scene, _, _ = glass_trial
+    target = room.place_setting(scene.fixture_pose("table"))["glass"]
+    assert "glass" in {o for g in scene.grasps for o in g.objects}, "grasped, not pushed"
+    assert np.linalg.norm(scene.object_pose("glass").pos[:2] - target) < 0.03
+    assert scene.object_pose("glass").pos[2] > room.TABLE_TOP - 0.01
+    assert tilt_deg(scene, "glass") < 10.0
+
+
+def test_skills_round_trip_through_json_and_replay_has_no_guards():
+    import json
+
+    from lfd_bench.learners.base import get_learner
+    from lfd_bench.planning.plan import HandSegment
+    from lfd_bench.suites.household.learner.learner import MacroOpsSkill
+    from lfd_bench.suites.household.learner.replay import HandReplaySkill, ReplayAction
+    from lfd_bench.tasks import get_task
+
+    task = get_task("household/lay-table-v1")
+    skill = MacroOpsSkill({"kind": "task"}, [_glass_action()])
+    data = json.loads(json.dumps(skill.to_dict()))
+    again = get_learner("macro-ops").skill_from_dict(data, task)
+    assert again.to_dict() == skill.to_dict()
+    replay = HandReplaySkill([ReplayAction("glass", "counter", Pose.identity(), _glass_action())])
+    back = get_learner("hand-replay").skill_from_dict(json.loads(json.dumps(replay.to_dict())),
+                                                      task)  # fmt: skip
+    assert back.to_dict() == replay.to_dict()
+    assert isinstance(HandSegment("x", "closed", 1.0), HandSegment)

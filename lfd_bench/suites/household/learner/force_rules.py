@@ -48,9 +48,9 @@ reading by well under a newton (the hand's ~1.2 kg at ≤ 0.2 m/s²)."""
 PLACE_FORCE_N = 2.0
 """Force (N) the table pushes up on the carried object that ends a put-down: a fraction of a
 plate's or cup's weight (2-5 N), so the object stands on the table before the hand lets go."""
-APPROACH_SPEED_M_S = 0.04
+APPROACH_SPEED_M_S = 0.05
 """TCP speed (m/s) of guarded moves: slow enough that the servos stop within a few millimetres of
-the contact (the guard is checked every physics step; the arm's momentum at 4 cm/s is small)."""
+the contact (the guard is checked every physics step; the arm's momentum at 5 cm/s is small)."""
 MOVE_SPEED_M_S = 0.15
 """TCP speed (m/s) of free Cartesian moves (retracts, transfer chunks)."""
 CART_ACCEL_M_S2 = 0.2

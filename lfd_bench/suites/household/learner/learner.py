@@ -93,7 +93,7 @@ REPLAY_STEP_M = 0.05
 TRANSFER_SPEED_M_S = 0.2
 """Fastest a transfer chunk is executed (m/s): the person's carrying speed is faster than a
 careful robot's."""
-JOINT_MOVE_SPEED = 0.6
+JOINT_MOVE_SPEED = 1.0
 """Fraction of the robot's joint speed limit free joint-space moves use."""
 CARRY_OFFSETS = ((0.0, 0.0, 0.0), (0.1, 0.0, 0.0), (0.15, 0.0, 0.05), (0.2, 0.0, 0.0),
                  (0.1, 0.0, 0.1), (0.25, 0.0, 0.05), (0.3, 0.0, 0.0))  # fmt: skip

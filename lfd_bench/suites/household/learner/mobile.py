@@ -39,6 +39,10 @@ CLEARANCE_M = 0.05
 standing: the localisation error (~1 cm) and the servo's lag (~1 cm at speed) with margin."""
 GRID_M = 0.05
 """Cell size (m) of the A* grid for drives round obstacles."""
+MAX_YAW_RAD = 1.5 * np.pi
+"""A drive ends with its yaw within this of zero (turning the long way where the short way
+would leave it beyond): the base's yaw servo has a range (±2π), and drive after drive the
+shortest turns can add up past it."""
 SAMPLE_S = 0.02
 """Sample period (s) of drive trajectories (the executor interpolates between samples)."""
 STANDOFFS_M = (0.0, 0.05, 0.1, 0.15, 0.2, 0.3)
@@ -215,6 +219,8 @@ def drive_legs(waypoints: Sequence[np.ndarray], yaw_start: float, yaw_goal: floa
             yaw += turn
         legs.append(("straight", np.array([*a, yaw]), np.array([*b, yaw])))
     turn = _wrap(yaw_goal - yaw)
+    if abs(yaw + turn) > MAX_YAW_RAD:  # the other way round: the yaw joint has a range
+        turn -= np.sign(turn) * 2 * np.pi
     if abs(turn) > 1e-6:
         end = np.asarray(waypoints[-1])
         legs.append(("turn", np.array([*end, yaw]), np.array([*end, yaw + turn])))
