@@ -304,3 +304,53 @@ def test_skills_round_trip_through_json_and_replay_has_no_guards():
                                                       task)  # fmt: skip
     assert back.to_dict() == replay.to_dict()
     assert isinstance(HandSegment("x", "closed", 1.0), HandSegment)
+
+
+def test_hand_replay_plans_without_guards_and_with_one_fist():
+    """The baseline: the palm where the person's was relative to the counter and the table,
+    ``closed`` for every grasp, and no guarded move anywhere."""
+    from lfd_bench.harness.trial import perceived_qpos, prepare
+    from lfd_bench.learners.base import PlanningContext
+    from lfd_bench.planning.plan import HandSegment
+    from lfd_bench.suites.household.learner.learner import IDENTITY_POSE, room_map
+    from lfd_bench.sim.scene import Scene
+    from lfd_bench.suites.household.learner.replay import HandReplaySkill, ReplayAction
+    from lfd_bench.tasks import get_task
+
+    scene = Scene(get_task("household/lay-table-v1"))
+    prepare(scene, 8)
+    glass = scene.object_pose("glass")  # where the person's palm was: a fixed pose on the counter
+    counter = room_map().supports["counter"].frame
+    action = _glass_action()
+    palm = counter.inverse() @ glass @ action.grasp_in_object
+    hand_place = type(action)("glass", "replay", "closed", IDENTITY_POSE, np.array([0, 0, 1.0]),
+                              "table", action.place_in_support @ action.grasp_in_object)  # fmt: skip
+    skill = HandReplaySkill([ReplayAction("glass", "counter", palm, hand_place)])
+    est = {n: scene.object_pose(n) for n in scene.rigid_names}
+    ctx = PlanningContext(scene.task, scene.arm_q(), scene.model.opt.timestep, model=scene.model,
+                          qpos=perceived_qpos(scene, est))  # fmt: skip
+    plan = skill.plan(est, ctx, np.random.default_rng(8))
+    assert not any(isinstance(s, GuardedSegment) for s in plan.segments)
+    closes = [s.posture for s in plan.segments if isinstance(s, HandSegment) and s.posture != "open"]
+    assert closes == ["closed"]
+
+
+@pytest.mark.slow
+def test_one_lay_table_trial_of_macro_ops_runs_through_the_harness():
+    """The whole chain: the glove demonstration recorded, analysed and fitted, one trial
+    planned, executed and judged by the task's predicate. The verdict comes with its reason
+    (a failure is one line: what the plan could not do or which clause failed)."""
+    from lfd_bench.harness.pipeline import demo_seed, record_demo
+    from lfd_bench.harness.trial import TrialSpec, run_trial, trial_seed
+    from lfd_bench.learners.base import get_learner
+    from lfd_bench.tasks import get_task
+
+    task = get_task("household/lay-table-v1")
+    demo = record_demo(task, demo_seed(7, 0))
+    skill = get_learner("macro-ops").fit([demo], task)
+    spec = TrialSpec(task.id, "macro-ops", skill.to_dict(), 0, trial_seed(7, 0), "oracle")
+    result, _ = run_trial(spec)
+    assert result.success or (result.failure and "\n" not in result.failure)
+    if result.metrics.get("plan_found"):
+        assert "placement_error_mm" in result.metrics, "the predicate judged the trial"
+        assert result.metrics["plan/localisation_error_mm"] < 20.0

@@ -222,6 +222,9 @@ def replace_half(box: Any, half: float) -> Any:
 # ------------------------------------------------------------------------------------------------
 
 
+IDENTITY_POSE = Pose(np.zeros(3), np.array([1.0, 0.0, 0.0, 0.0]))
+
+
 def _pose_list(p: Pose) -> list[float]:
     return [float(v) for v in p.to_array()]
 
