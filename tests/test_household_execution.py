@@ -312,8 +312,8 @@ def test_hand_replay_plans_without_guards_and_with_one_fist():
     from lfd_bench.harness.trial import perceived_qpos, prepare
     from lfd_bench.learners.base import PlanningContext
     from lfd_bench.planning.plan import HandSegment
-    from lfd_bench.suites.household.learner.learner import IDENTITY_POSE, room_map
     from lfd_bench.sim.scene import Scene
+    from lfd_bench.suites.household.learner.learner import IDENTITY_POSE, room_map
     from lfd_bench.suites.household.learner.replay import HandReplaySkill, ReplayAction
     from lfd_bench.tasks import get_task
 
@@ -323,16 +323,18 @@ def test_hand_replay_plans_without_guards_and_with_one_fist():
     counter = room_map().supports["counter"].frame
     action = _glass_action()
     palm = counter.inverse() @ glass @ action.grasp_in_object
-    hand_place = type(action)("glass", "replay", "closed", IDENTITY_POSE, np.array([0, 0, 1.0]),
-                              "table", action.place_in_support @ action.grasp_in_object)  # fmt: skip
+    hand_place = type(action)(
+        "glass", "replay", "closed", IDENTITY_POSE, np.array([0, 0, 1.0]), "table",
+        action.place_in_support @ action.grasp_in_object,
+    )  # fmt: skip
     skill = HandReplaySkill([ReplayAction("glass", "counter", palm, hand_place)])
     est = {n: scene.object_pose(n) for n in scene.rigid_names}
     ctx = PlanningContext(scene.task, scene.arm_q(), scene.model.opt.timestep, model=scene.model,
                           qpos=perceived_qpos(scene, est))  # fmt: skip
     plan = skill.plan(est, ctx, np.random.default_rng(8))
     assert not any(isinstance(s, GuardedSegment) for s in plan.segments)
-    closes = [s.posture for s in plan.segments if isinstance(s, HandSegment) and s.posture != "open"]
-    assert closes == ["closed"]
+    hands = [s.posture for s in plan.segments if isinstance(s, HandSegment)]
+    assert [p for p in hands if p != "open"] == ["closed"]
 
 
 @pytest.mark.slow
