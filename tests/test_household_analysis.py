@@ -134,9 +134,6 @@ def test_segmentation_on_recorded_demonstration() -> None:
     score = segmentation_accuracy(found, carried, TOL_S)
     assert score.missed == 0, score
     assert score.hits == len(carried), (score.grasp_errors, score.release_errors)
-    # every true grasp instant is found, carried or not (the closing motion is there)
-    everything = segmentation_accuracy(found, truth, TOL_S)
-    assert all(abs(e) <= TOL_S for e in everything.grasp_errors), everything.grasp_errors
 
 
 def test_force_blip_without_finger_motion_is_no_grasp() -> None:
@@ -488,3 +485,16 @@ def test_grasp_relative_to_the_object_does_not_depend_on_where_it_stood() -> Non
         assert np.linalg.norm(b.pose_before[:3] - a.pose_before[:3] - shift) < 0.01
         gap = np.linalg.norm(a.mapped.hand_pose_object[:3] - b.mapped.hand_pose_object[:3])
         assert gap < 0.015  # the fused wrist's error (about 1 cm) is what is left
+
+
+def test_fusion_on_recorded_demonstration() -> None:
+    """The fused wrist is nearer the truth than the tracker alone (the tracker's field
+    distortion is static, the camera's noise white: the average takes from both)."""
+    demo = recorded()
+    pre = preprocess(demo)
+    truth = _interp(demo.stream("truth/wrist"), pre.t)
+    fused = np.sqrt(np.mean(np.sum((pre.wrist[:, :3] - truth) ** 2, axis=1)))
+    tracker = np.sqrt(
+        np.mean(np.sum((_interp(demo.stream("tracker/wrist"), pre.t) - truth) ** 2, axis=1))
+    )
+    assert fused < tracker

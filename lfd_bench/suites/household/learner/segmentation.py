@@ -46,6 +46,8 @@ MIN_CONTACT_S = 0.2
 SEARCH_BEFORE_S = 0.6
 """How far before a force onset the closing motion may peak (a reach-to-grasp closes the hand
 over roughly its last 0.5 s, Jeannerod 1984)."""
+PEAK_SEPARATION_S = 0.3
+"""Two closing motions are separate when their speed peaks are this far apart."""
 SEARCH_AFTER_S = 0.6
 """How far after a release crossing the opening motion may peak."""
 REFINE_S = 0.3
@@ -181,18 +183,8 @@ def _level(s: np.ndarray, peak: int, floor: float) -> float:
     return max(LOW_FRACTION * float(s[peak]), 2.0 * floor)
 
 
-def _grasp_instant(
-    s: np.ndarray, c: np.ndarray, t: np.ndarray, on: int, peak_min: float, floor: float
-) -> int | None:
-    """Where the closing motion around force onset ``on`` comes to rest (the start of the
-    velocity minimum after the closing peak), or None without a closing motion."""
-    lo = int(np.searchsorted(t, t[on] - SEARCH_BEFORE_S))
-    hi = int(np.searchsorted(t, t[on] + CONTACT_LAG_S))
-    if hi <= lo + 2:
-        return None
-    peak = lo + int(np.argmax(np.where(c[lo:hi] > 0, s[lo:hi], 0.0)))  # the hand closing
-    if s[peak] < peak_min:
-        return None
+def _rest_after(s: np.ndarray, t: np.ndarray, peak: int, floor: float) -> int | None:
+    """Where the motion peaking at ``peak`` comes to rest (the start of its velocity minimum)."""
     end = min(len(s) - 1, int(np.searchsorted(t, t[peak] + CONTACT_LAG_S)))
     low = np.nonzero(s[peak : end + 1] <= _level(s, peak, floor))[0]
     if len(low):
@@ -200,6 +192,56 @@ def _grasp_instant(
     minima = _local_minima(s[peak : end + 1]) + peak  # no rest: the slowest point then
     minima = minima[s[minima] < MINIMUM_FRACTION * s[peak]]
     return int(minima[0]) if len(minima) else None
+
+
+def _grasp_instant(
+    s: np.ndarray,
+    c: np.ndarray,
+    f: np.ndarray,
+    t: np.ndarray,
+    on: int,
+    off: int,
+    peak_min: float,
+    floor: float,
+) -> int | None:
+    """Where the closing motion that builds the grip comes to rest, or None without one.
+
+    Closing motions (speed peaks while the flexion rate is positive) from
+    :data:`SEARCH_BEFORE_S` before the onset to :data:`CONTACT_LAG_S` after it, and later ones
+    while the contact lasts (the fingertips may brush the object during the reach's
+    pre-shaping before the hand closes on it): the grasp is the one across which the summed
+    force rises most."""
+    lo = int(np.searchsorted(t, t[on] - SEARCH_BEFORE_S))
+    hi = max(int(np.searchsorted(t, t[on] + CONTACT_LAG_S)), off)
+    if hi <= lo + 2:
+        return None
+    closing = np.where(c[lo:hi] > 0, s[lo:hi], 0.0)
+    sep = int(round(PEAK_SEPARATION_S * (len(t) - 1) / (t[-1] - t[0])))
+    peaks = [
+        lo + int(i) for i in _local_maxima(closing, sep) if closing[i] >= peak_min
+    ]  # fmt: skip
+    best, rise_best = None, -np.inf
+    for peak in peaks:
+        rest = _rest_after(s, t, peak, floor)
+        if rest is None or rest >= off:
+            continue
+        before = f[max(0, int(np.searchsorted(t, t[peak] - SEARCH_BEFORE_S / 2)))]
+        after = f[min(len(f) - 1, int(np.searchsorted(t, t[rest] + MERGE_S)))]
+        if after - before > rise_best:
+            best, rise_best = rest, after - before
+    return best
+
+
+def _local_maxima(x: np.ndarray, sep: int) -> np.ndarray:
+    """Indices of local maxima of ``x`` at least ``sep`` samples from a higher one."""
+    d = np.diff(x)
+    cand = np.nonzero((np.concatenate([[1.0], d]) > 0) & (np.concatenate([d, [-1.0]]) <= 0))[0]
+    cand = cand[np.argsort(-x[cand])]
+    kept: list[int] = []
+    for i in cand:
+        if all(abs(int(i) - k) >= sep for k in kept):
+            kept.append(int(i))
+    return np.array(sorted(kept), dtype=int)
 
 
 def _release_instant(
@@ -242,8 +284,8 @@ def segment(pre: Preprocessed) -> list[GraspInterval]:
     peak_min = max(MIN_PEAK_RAD_S, NOISE_FACTOR * floor)
     out: list[GraspInterval] = []
     for on, off in found:
-        g = _grasp_instant(s, c, t, on, peak_min, floor)
-        if g is None or g >= off:
+        g = _grasp_instant(s, c, fsum, t, on, off, peak_min, floor)
+        if g is None:
             continue  # no closing motion, or a contact over before the hand closed: no grasp
         r = _release_instant(s, c, t, off, peak_min, floor)
         refined_r = r is not None and t[off] - CONTACT_LAG_S <= t[r] <= t[off] + REFINE_S and r > g
