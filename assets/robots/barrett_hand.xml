@@ -37,13 +37,18 @@
   Actuation: four position servos, as the BH8's four motors (one spread, one per finger):
   `spread` (ctrl = spread angle, rad), `f1`, `f2`, `f3` (ctrl = proximal angle, rad). Closing with
   force: a posture commands the proximal set-point past the object (a full close), the servo
-  saturates at its forcerange, and that torque is the grip: 2.0 N m on the proximal joint gives
-  about 2.0 / 0.1 = 20 N at a contact 0.1 m out on the finger, the BH8's load limit of 2 kg per
-  finger (support.barrett.com/wiki/Hand/262/SafetyFeaturesPrecautions). kp 10 N m/rad reaches
-  the saturation 0.2 rad before the set-point; joint damping 0.8 N m s/rad caps a free finger at
-  about 2.0 / 0.8 = 2.5 rad/s, so a full close takes about 1 s (BH8: about 1 s open to close,
-  approx.). The spread is non-backdrivable on the real hand (worm drive): a stiff servo here
-  (kp 30 N m/rad, +-4 N m).
+  saturates at its forcerange, and that torque is the grip: 2.5 N m on the proximal joint gives
+  about 25 N at a contact 0.1 m out on the finger, of the order of the BH8's load limit of 2 kg
+  per finger (support.barrett.com/wiki/Hand/262/SafetyFeaturesPrecautions). kp 25 N m/rad reaches
+  the saturation 0.1 rad before the set-point; joint damping 0.8 N m s/rad caps a free finger at
+  about (2.5 - 1) / 0.8 = 2 rad/s, so a full close takes about 1 s (BH8: about 1 s open to
+  close, approx.); a free finger stops within 1 / 25 = 0.04 rad of its set-point.
+  The BH8's finger and spread drives are worm gears, not backdrivable: a stalled finger holds
+  where it stopped. Modelled as dry joint friction (frictionloss 1 N m on the proximal joints,
+  1 N m on each spread joint): F1 and F2 together push against F3 with twice one finger's torque, and
+  without it they would push F3 open and roll the object out of the hand (measured: a can
+  slid out at the lift); with it F3 holds up to 2.5 + 1 = 3.5 N m. The spread servo is stiff
+  (kp 100 N m/rad, +-5 N m: 60 deg of spread in about 0.7 s, stopping within 0.02 rad).
 
   Sensors (named sites; the robot spec adds the MuJoCo sensors): `ft` (force/torque between the
   flange and the hand, in the flange frame), `f1_tip`, `f2_tip`, `f3_tip` and `palm_touch`
@@ -55,8 +60,10 @@
   Finger links: capsules r = 0.010 m (20 mm thick links, approx.): at spread 0 the open fingers
   leave 0.10 - 0.02 = 0.08 m between F3 and F1/F2, the widest prismatic grasp.
   Finger links: friction 1.0 (rubber-coated links, as the PR2 pads), priority 1 so the hand's
-  friction and solref win over the object's, condim 4 with torsional friction 0.02 so a held
-  cylinder does not pivot (as pr2_gripper.xml's pads).
+  friction and solref win over the object's, condim 6: torsional friction 0.02 m so a held
+  cylinder does not pivot (as pr2_gripper.xml's pads) and rolling friction 0.005 m, the moment a
+  soft pad's ~1 cm contact patch resists tipping with (our choice; a plate pinched at its rim
+  swung 1.3-1.5 cm at its centre in the shake test with condim 4, 0.8 cm with 6).
   No <option> here: options belong to scene files.
 -->
 <mujoco model="barrett_hand">
@@ -68,12 +75,12 @@
       <position inheritrange="1"/>
       <geom contype="1" conaffinity="1" group="3" mass="0"/>
       <default class="spread">
-        <joint type="hinge" range="0 3.1416" armature="0.02" damping="1"/>
-        <position kp="30" kv="1" forcerange="-4 4"/>
+        <joint type="hinge" range="0 3.1416" armature="0.02" damping="1" frictionloss="1"/>
+        <position kp="100" kv="2" forcerange="-5 5"/>
       </default>
       <default class="proximal">
-        <joint type="hinge" axis="-1 0 0" range="0 2.44"/>
-        <position kp="10" kv="0.1" forcerange="-2 2"/>
+        <joint type="hinge" axis="-1 0 0" range="0 2.44" frictionloss="1"/>
+        <position kp="25" kv="0.2" forcerange="-2.5 2.5"/>
       </default>
       <default class="distal">
         <joint type="hinge" axis="-1 0 0" range="0 0.84" armature="0.002" damping="0.3"/>
@@ -88,7 +95,7 @@
         <geom group="3"/>
       </default>
       <default class="finger">
-        <geom type="capsule" friction="1.0 0.02 0.001" priority="1" condim="4" solref="0.004 1"
+        <geom type="capsule" friction="1.0 0.02 0.005" priority="1" condim="6" solref="0.004 1"
               solimp="0.95 0.99 0.001" group="3"/>
       </default>
       <site size="0.005" group="4" rgba="0 1 0 1"/>

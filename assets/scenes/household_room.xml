@@ -67,8 +67,8 @@
     </body>
 
     <body name="counter">
-      <!-- Cabinet block 0 .. 0.86 and a 4 cm worktop overhanging 2 cm at the front. -->
-      <geom name="counter_base" class="counter" size="1.0 0.29 0.43" pos="0.8 1.71 0.43"/>
+      <!-- Cabinet block 0 .. 0.86 under a 4 cm worktop, flush at the front (y = 1.4). -->
+      <geom name="counter_base" class="counter" size="1.0 0.3 0.43" pos="0.8 1.7 0.43"/>
       <geom name="counter_top" class="counter" size="1.0 0.3 0.02" pos="0.8 1.7 0.88"/>
       <!-- Grocery tray on the worktop: floor 5 mm, walls 4 cm high, 6 mm thick, inside
            0.40 x 0.30 m centred at (1.45, 1.68). -->

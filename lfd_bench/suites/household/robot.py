@@ -22,8 +22,11 @@ close; ``open`` opens the fingers and keeps the spread at 0 (a power-prismatic p
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
+from lfd_bench.geometry import Pose
 from lfd_bench.sim.robots import (
     ArmSpec,
     HandSpec,
@@ -42,34 +45,169 @@ HAND_ACTUATORS = ("spread", "f1", "f2", "f3")
 
 FINGER_CLOSED = 2.44
 """Proximal joint limit (rad), BH8-282 URDF: a close commands it, the object stops the finger."""
-SPREAD_TRIPOD = np.pi / 3
-"""Spread (rad) that puts F1, F2 and F3 120 deg apart around the palm (60 deg of spread)."""
+SPREAD_CIRCULAR = np.pi / 3
+"""Spread (rad) that puts F1, F2 and F3 120 deg apart around the `circle` site (60 deg)."""
+SPREAD_TRIPOD = 0.5
+"""Spread (rad, 29 deg) of the tripod rim pinch: F1 and F2 apart under a disk's rim, F3 on top.
+A tripod round a 15 cm saucer's edge (Cutkosky's fingertip tripod) does not fit a BH8: the open
+fingers span a circle of at most 0.058 m radius (barrett_hand.xml, site `circle`)."""
 
 HAND_POSTURES: dict[str, tuple[float, ...]] = {
     "open": (0.0, 0.0, 0.0, 0.0),
     "closed": (0.0, FINGER_CLOSED, FINGER_CLOSED, FINGER_CLOSED),
-    # Two-finger precision: F1 and F2 side by side against F3, fingertips meeting at `pinch`.
+    # Two-finger precision: F1 and F2 side by side against F3 (a plate's rim: F1/F2 under it, F3
+    # on top, the hand tilted, see rim_grasp_pose).
     "precision_pre": (0.0, 0.0, 0.0, 0.0),
     "precision": (0.0, 1.2, 1.2, 1.2),
-    # Tripod: the three fingertips 120 deg apart, closing on a rim or a small disk.
+    # Tripod: F1 and F2 spread apart, three contacts (a saucer's rim).
     "tripod_pre": (SPREAD_TRIPOD, 0.0, 0.0, 0.0),
-    "tripod": (SPREAD_TRIPOD, 1.4, 1.4, 1.4),
-    # Circular power: the same spread, the fingers wrapping a cylinder or sphere on the palm.
-    "circular_pre": (SPREAD_TRIPOD, 0.0, 0.0, 0.0),
-    "circular": (SPREAD_TRIPOD, FINGER_CLOSED, FINGER_CLOSED, FINGER_CLOSED),
+    "tripod": (SPREAD_TRIPOD, 1.2, 1.2, 1.2),
+    # Circular power: 120 deg apart, the fingers wrapping a cylinder's wall from above.
+    "circular_pre": (SPREAD_CIRCULAR, 0.0, 0.0, 0.0),
+    "circular": (SPREAD_CIRCULAR, FINGER_CLOSED, FINGER_CLOSED, FINGER_CLOSED),
     # Prismatic power: spread 0, F1 and F2 side by side wrapping against F3.
     "prismatic_pre": (0.0, 0.0, 0.0, 0.0),
     "prismatic": (0.0, FINGER_CLOSED, FINGER_CLOSED, FINGER_CLOSED),
 }
 """Named hand set-points (spread, F1, F2, F3) in rad; see the module docstring."""
 
-GRASP_POSTURES = {
-    "precision": "precision",
-    "tripod": "tripod",
-    "circular": "circular",
-    "prismatic": "prismatic",
+GRASP_TYPES = ("precision", "tripod", "circular", "prismatic")
+"""The robot's grasp types; each has a closing posture of its name and a pre-shape
+``<type>_pre``."""
+
+# Hand geometry (barrett_hand.xml): where the parts of the open hand sit in the hand frame.
+PALM_Z = 0.091
+"""The palm face along the tool axis from the flange (site `palm`)."""
+FINGER_BASE_Z = 0.0841
+"""Proximal joints along the tool axis (0.025 sensor + 0.0252 knuckle plane + 0.0339)."""
+FINGER_BASE_Y = 0.05
+"""Proximal joints off the tool axis (F3 at +y, F1 and F2 at -y at spread 0)."""
+PROXIMAL_LENGTH = 0.0699
+DISTAL_LENGTH = 0.040
+"""Distal capsule to its tip's centre (the tip's radius, 0.010 m, beyond)."""
+FINGER_RADIUS = 0.010
+DISTAL_RATIO = 0.344
+CIRCLE_Y = -0.0186
+"""The `circle` site's offset (the centre of a circular grasp at 60 deg spread)."""
+
+
+def fingertip(theta: float) -> tuple[float, float]:
+    """(inward travel, height along the tool axis) of a fingertip's centre at proximal angle
+    ``theta``: how far it has moved towards the tool axis from its base's 0.05 m, and where it
+    is along the axis from the flange (straight links, distal coupled at 0.344)."""
+    travel = PROXIMAL_LENGTH * np.sin(theta) + DISTAL_LENGTH * np.sin((1 + DISTAL_RATIO) * theta)
+    along = FINGER_BASE_Z + PROXIMAL_LENGTH * np.cos(theta) + DISTAL_LENGTH * np.cos(
+        (1 + DISTAL_RATIO) * theta
+    )
+    return float(travel), float(along)
+
+
+def _frame(y_axis: np.ndarray, z_axis: np.ndarray) -> np.ndarray:
+    y = y_axis / np.linalg.norm(y_axis)
+    z = z_axis / np.linalg.norm(z_axis)
+    return np.column_stack([np.cross(y, z), y, z])
+
+
+TOP_CLEARANCE = 0.005
+"""Gap (m) between the palm and an object's top in a grasp from above."""
+TIP_CLEARANCE = 0.006
+"""Least gap (m) between the open fingertips and the support in a grasp from above."""
+
+
+def top_grasp_pose(
+    grasp: str, base: np.ndarray, height: float, closing_yaw: float
+) -> Pose:
+    """Flange pose of a power grasp from above (``prismatic`` or ``circular``) on an object
+    standing with its base centre at ``base`` (world, m) and ``height`` tall: the tool axis
+    straight down, the palm 5 mm above the top or as low as the open fingertips allow over the
+    support, the closing direction (the hand's y, F1/F2 towards F3) at ``closing_yaw`` (rad).
+    A circular grasp centres the object on the `circle` site, a prismatic one on the tool axis.
+    """
+    if grasp not in ("prismatic", "circular"):
+        raise ValueError(f"top grasps are prismatic or circular, not {grasp!r}")
+    _, tip_along = fingertip(0.0)
+    reach = tip_along + FINGER_RADIUS - PALM_Z  # open fingertips below the palm face
+    palm_z = float(base[2]) + max(height + TOP_CLEARANCE, reach + TIP_CLEARANCE)
+    rot = _frame(np.array([np.cos(closing_yaw), np.sin(closing_yaw), 0.0]),
+                 np.array([0.0, 0.0, -1.0]))  # fmt: skip
+    offset = np.array([0.0, CIRCLE_Y if grasp == "circular" else 0.0, PALM_Z])
+    return Pose.from_matrix(rot, np.array([base[0], base[1], palm_z]) - rot @ offset)
+
+
+RIM_TILT = 0.4
+"""Tilt (rad, 23 deg) of the tool axis below the horizontal in a rim grasp."""
+RIM_TIP_HEIGHT = 0.0103
+"""Height (m) of F1's and F2's fingertip centres above the support in a rim grasp: they slide
+under the rim, 0.3 mm above the support (fingertip radius 0.010 m)."""
+
+
+def rim_grasp_pose(
+    grasp: str, centre: np.ndarray, approach_yaw: float, tip_radius: float
+) -> Pose:
+    """Flange pose of a rim pinch (``precision`` or ``tripod``) on a flat round object (a plate,
+    a saucer) lying with its base centre at ``centre``: the hand comes from outside along
+    ``approach_yaw`` (the horizontal direction from the hand towards the centre), its tool axis
+    tilted :data:`RIM_TILT` below the horizontal, F3 above the rim and F1/F2 below, their
+    fingertips at ``tip_radius`` from the centre and :data:`RIM_TIP_HEIGHT` above the support.
+    Closing then squeezes the rim between F3 on top and F1/F2 underneath (the object hangs
+    tilted by about 15-25 deg from the pinch, tests/test_household_models.py)."""
+    if grasp not in ("precision", "tripod"):
+        raise ValueError(f"rim grasps are precision or tripod, not {grasp!r}")
+    spread = HAND_POSTURES[f"{grasp}_pre"][0]
+    inward = np.array([np.cos(approach_yaw), np.sin(approach_yaw), 0.0])
+    axis = np.cos(RIM_TILT) * inward + np.array([0.0, 0.0, -np.sin(RIM_TILT)])
+    up = np.sin(RIM_TILT) * inward + np.array([0.0, 0.0, np.cos(RIM_TILT)])
+    rot = _frame(up, axis)
+    _, tip_along = fingertip(0.0)
+    lateral = 0.025 + FINGER_BASE_Y * np.sin(spread)
+    tips = np.array([0.0, -FINGER_BASE_Y * np.cos(spread), tip_along])  # F1/F2 midpoint, hand
+    radial = np.sqrt(max(tip_radius**2 - lateral**2, 0.0))
+    target = np.asarray(centre, dtype=float) - radial * inward
+    target[2] = float(centre[2]) + RIM_TIP_HEIGHT
+    return Pose.from_matrix(rot, target - rot @ tips)
+
+
+@dataclass(frozen=True)
+class ObjectGrasp:
+    """How the robot holds one of the suite's objects (checked by tests/test_household_models.py)."""
+
+    grasp: str
+    """Robot grasp type (:data:`GRASP_TYPES`)."""
+    approach: str
+    """``top`` (:func:`top_grasp_pose`) or ``rim`` (:func:`rim_grasp_pose`)."""
+    size: float
+    """Height (m) for a top grasp; the fingertips' radius for a rim grasp."""
+    closing_yaw: float = 0.0
+    """For a top grasp, the closing direction in the object's frame (rad): a cup's handle sits
+    in the wide gap between F1 and F2 (the hand's -y), so the cup closes along -handle."""
+
+
+OBJECT_GRASPS: dict[str, ObjectGrasp] = {
+    # The plate's fingertips 7 mm inside its 0.13 m edge, under the rim.
+    "hh_plate": ObjectGrasp("precision", "rim", 0.123),
+    "hh_saucer": ObjectGrasp("tripod", "rim", 0.075),
+    # The handle is the cup's +x: the hand's -y points along it.
+    "hh_cup": ObjectGrasp("circular", "top", 0.075, closing_yaw=np.pi),
+    "hh_glass": ObjectGrasp("prismatic", "top", 0.12),
+    "hh_can": ObjectGrasp("prismatic", "top", 0.115),
+    # The box's 6 cm depth is its x: close along it.
+    "hh_box": ObjectGrasp("prismatic", "top", 0.20),
+    "hh_jar": ObjectGrasp("circular", "top", 0.11),
 }
-"""Robot grasp type -> its closing posture (the pre-shape is ``<posture>_pre``)."""
+"""The grasp each object asset is meant for (the person's grasp of it mapped to the hand, §4)."""
+
+
+def object_grasp_pose(asset: str, base: Pose, approach_yaw: float = 0.0) -> Pose:
+    """The flange pose that grasps an object (by its asset) standing at ``base``: a top grasp
+    closes along the object's own :attr:`ObjectGrasp.closing_yaw`; a rim grasp comes from
+    ``approach_yaw`` (the direction from the hand to the object's centre)."""
+    spec = OBJECT_GRASPS[asset]
+    if spec.approach == "rim":
+        return rim_grasp_pose(spec.grasp, base.pos, approach_yaw, spec.size)
+    heading = base.rotation[:, 0]
+    yaw = float(np.arctan2(heading[1], heading[0])) + spec.closing_yaw
+    return top_grasp_pose(spec.grasp, base.pos, spec.size, yaw)
+
 
 LASER_BEAMS = 61
 LASER_ANGLES = np.radians(np.linspace(-90.0, 90.0, LASER_BEAMS))

@@ -1,0 +1,348 @@
+"""Household suite models: ALBERT in the room, its laser, its Barrett hand holding each object.
+
+Ehrenmann, Zöllner, Rogalla and Dillmann (2002), §6. The scene is ``household_room`` +
+``albert`` + ``barrett_hand`` as composed for ``household/lay-table-v1`` (the table and the
+robot's start drawn per trial).
+
+Checks: the composed robot has its actuators and sensors; home is held still under gravity,
+clear of the furniture; every hand posture is reached in free air; the table and the base move
+per trial; the laser's 61 ranges are the room's geometry (room.py's boxes, ray-cast in 2-D);
+room.py's surface heights are the scene file's; and each object, grasped the way
+:data:`OBJECT_GRASPS` says (hand on a mocap weld, the pose from ``object_grasp_pose``), is lifted
+10 cm and stays within 1 cm of where it hung in the hand through a +-2 cm, 2 Hz shake for 1 s,
+while an open hand lifts nothing.
+"""
+
+from __future__ import annotations
+
+import os
+
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+from functools import cache  # noqa: E402
+
+import mujoco  # noqa: E402
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+from dm_control import mjcf  # noqa: E402
+
+from lfd_bench.geometry import Pose, yaw_quat  # noqa: E402
+from lfd_bench.sim.placement import BASE_KEY, fixture_key, sample_placement  # noqa: E402
+from lfd_bench.sim.scene import _load, scene_for  # noqa: E402
+from lfd_bench.suites.household import room  # noqa: E402
+from lfd_bench.suites.household.robot import (  # noqa: E402
+    ALBERT,
+    HAND_ACTUATORS,
+    HAND_POSTURES,
+    LASER_ANGLES,
+    LASER_POS,
+    LASER_SITES,
+    OBJECT_GRASPS,
+    TOUCH_SENSORS,
+    laser_ranges,
+    object_grasp_pose,
+)
+
+TASK = "household/lay-table-v1"
+HOLD_S = 1.0
+HOME_JOINT_TOL = 2e-3  # rad
+HOME_TCP_TOL = 2e-3  # m
+POSTURE_TOL = 0.05  # rad
+LASER_TOL = 0.01  # m
+LIFT = 0.10  # m
+SHAKE_AMPLITUDE = 0.02  # m
+SHAKE_HZ = 2.0
+SHAKE_S = 1.0
+HELD_TOL = 0.01  # m: how far the object may move in the hand during the shake
+SUPPORT_TOP = 0.75  # m: the rig's table top
+
+
+def _scene(seed: int = 0):
+    scene = scene_for(TASK)
+    rng = np.random.default_rng(seed)
+    placement = sample_placement(scene.task, rng)
+    scene.reset(placement, rng)
+    return scene, placement
+
+
+def test_robot_composes_with_its_sensors() -> None:
+    scene, _ = _scene()
+    m = scene.model
+    for name in ALBERT.actuator_names:
+        assert m.actuator(name).id >= 0
+    for act in HAND_ACTUATORS:
+        assert m.actuator(f"albert/hand/{act}").id >= 0
+    # Wrist F/T, four touch pads, 61 laser beams: each readable under its spec name.
+    assert scene.sensor("wrist_force").shape == (3,) and scene.sensor("wrist_torque").shape == (3,)
+    for name in TOUCH_SENSORS:
+        assert scene.sensor(name).shape == (1,)
+    assert len(LASER_SITES) == 61 and all(scene.sensor(s).shape == (1,) for s in LASER_SITES)
+    for cam in ("stereo_left", "stereo_right"):
+        assert m.camera(f"albert/{cam}").id >= 0
+
+
+def test_home_is_held_still_and_clear_of_the_room() -> None:
+    scene, placement = _scene(seed=0)
+    m, d = scene.model, scene.data
+    q0, tcp0 = scene.arm_q(), scene.tcp_pose().pos
+    for _ in range(int(round(HOLD_S / m.opt.timestep))):
+        mujoco.mj_step(m, d)
+    np.testing.assert_allclose(scene.arm_q(), q0, atol=HOME_JOINT_TOL)
+    assert np.linalg.norm(scene.tcp_pose().pos - tcp0) < HOME_TCP_TOL
+    scene.sample()
+    assert scene.robot_touched == set(), scene.robot_touched
+    # The wrist sensor carries the hand's weight (~1.2 kg incl. the F/T disk) and nothing else.
+    force = scene.sensor_frame("wrist_force") @ scene.sensor("wrist_force")
+    assert 9.0 < np.linalg.norm(force) < 14.0
+
+
+def test_table_and_base_move_per_trial() -> None:
+    scene_a, placement_a = _scene(seed=1)
+    table_a, base_a = scene_a.fixture_pose("table").pos.copy(), scene_a.arm_q()[:3].copy()
+    scene_b, placement_b = _scene(seed=2)
+    table_b, base_b = scene_b.fixture_pose("table").pos.copy(), scene_b.arm_q()[:3].copy()
+    assert np.linalg.norm(table_a - table_b) > 0.01
+    assert np.linalg.norm(base_a - base_b) > 0.01
+    # The fixture offset is the placement's, applied about the scene file's pose.
+    expected = room.table_pose(placement_b[fixture_key("table")]).pos
+    np.testing.assert_allclose(table_b, expected, atol=1e-9)
+    np.testing.assert_allclose(base_b[:2], placement_b[BASE_KEY].pos[:2], atol=1e-3)
+
+
+def test_room_data_matches_the_scene_file() -> None:
+    scene, _ = _scene()
+    m = scene.model
+
+    def top(body: str) -> float:
+        b = m.body(body).id
+        return max(
+            float(m.geom_pos[g][2] + m.geom_size[g][2]) for g in range(m.ngeom)
+            if m.geom_bodyid[g] == b
+        )  # fmt: skip
+
+    assert scene.table_z == pytest.approx(room.TABLE_TOP, abs=1e-6)
+    assert m.geom("counter_top").pos[2] + m.geom("counter_top").size[2] == pytest.approx(
+        room.COUNTER_TOP, abs=1e-6
+    )
+    assert m.geom("shelf").pos[2] + m.geom("shelf").size[2] == pytest.approx(
+        room.SHELF_TOP, abs=1e-6
+    )
+    assert top("cupboard") == pytest.approx(room.CUPBOARD.top, abs=1e-6)
+
+
+def _ray_box(origin: np.ndarray, direction: np.ndarray, box: room.Box) -> float:
+    """Distance along a 2-D ray to a box's footprint (inf if missed), slab method."""
+    c, s = np.cos(box.yaw), np.sin(box.yaw)
+    rot = np.array([[c, s], [-s, c]])
+    o = rot @ (origin - np.asarray(box.center))
+    v = rot @ direction
+    lo, hi = -np.inf, np.inf
+    for k in range(2):
+        if abs(v[k]) < 1e-12:
+            if abs(o[k]) > box.half[k]:
+                return np.inf
+            continue
+        t1, t2 = (-box.half[k] - o[k]) / v[k], (box.half[k] - o[k]) / v[k]
+        lo, hi = max(lo, min(t1, t2)), min(hi, max(t1, t2))
+    return lo if hi >= max(lo, 0.0) and lo > 0 else np.inf
+
+
+@pytest.mark.parametrize("seed", [0, 3])
+def test_laser_reads_the_room(seed: int) -> None:
+    scene, placement = _scene(seed)
+    mujoco.mj_forward(scene.model, scene.data)
+    ranges = laser_ranges(scene)
+    x, y, yaw = scene.arm_q()[:3]
+    c, s = np.cos(yaw), np.sin(yaw)
+    origin = np.array([x + c * LASER_POS[0] - s * LASER_POS[1], y + s * LASER_POS[0] + c * LASER_POS[1]])
+    boxes = room.laser_boxes(room.table_pose(placement[fixture_key("table")]), LASER_POS[2])
+    expected = np.array([
+        min(_ray_box(origin, np.array([np.cos(yaw + a), np.sin(yaw + a)]), b) for b in boxes)
+        for a in LASER_ANGLES
+    ])  # fmt: skip
+    assert np.isfinite(expected).all() and np.isfinite(ranges).all()
+    np.testing.assert_allclose(ranges, expected, atol=LASER_TOL)
+    # A beam that meets nothing reads NaN (the scanner's no-return), never a negative range.
+    scene.data.sensordata[scene.sensors[LASER_SITES[0]][1]] = -1.0
+    assert np.isnan(laser_ranges(scene)[0])
+
+
+# -- the hand alone: postures and grasps ---------------------------------------------------------
+
+
+@cache
+def _rig(asset: str | None) -> tuple[mujoco.MjModel, dict[str, int]]:
+    """The hand on a free body welded to a mocap body (a soft weld, so the hand moves with real
+    velocities and friction acts), over a table top at z = 0.75, with one object."""
+    root = mjcf.RootElement(model="hand_rig")
+    root.compiler.angle = "radian"
+    root.option.timestep = 0.002
+    root.option.integrator = "implicitfast"
+    root.option.cone = "elliptic"
+    root.option.impratio = 10
+    root.worldbody.add("geom", name="floor", type="plane", size=[2, 2, 0.1])
+    root.worldbody.add("geom", name="table", type="box", size=[0.4, 0.4, 0.02],
+                       pos=[0, 0, SUPPORT_TOP - 0.02], friction=[0.8, 0.005, 0.0001])  # fmt: skip
+    root.worldbody.add("body", name="mocap", mocap=True, pos=[0, 0, 1.2])
+    hand = _load("robots", "barrett_hand")
+    hand.model = "hand"
+    frame = root.worldbody.add("site", name="mount", pos=[0, 0, 1.2]).attach(hand)
+    frame.add("freejoint", name="free")
+    root.equality.add("weld", body1="mocap", body2="hand/", solref=[0.01, 1],
+                      solimp=[0.95, 0.99, 0.001])  # fmt: skip
+    if asset is not None:
+        obj = _load("objects", asset)
+        obj.model = "obj"
+        root.worldbody.attach(obj).add("freejoint")
+    m = mujoco.MjModel.from_xml_string(root.to_xml_string(), assets=root.get_assets())
+    ids = {
+        "mocap": int(m.body_mocapid[m.body("mocap").id]),
+        "hand": m.body("hand/hand").id,
+        "free": int(m.jnt_qposadr[m.joint("hand/free/").id]),
+    }
+    if asset is not None:
+        ids["obj"] = m.body("obj/body").id
+        ids["obj_q"] = int(m.jnt_qposadr[m.body_jntadr[m.body_parentid[ids["obj"]]]])
+    return m, ids
+
+
+class Rig:
+    def __init__(self, asset: str | None) -> None:
+        self.m, self.ids = _rig(asset)
+        self.d = mujoco.MjData(self.m)
+        self.acts = [self.m.actuator(f"hand/{a}").id for a in HAND_ACTUATORS]
+
+    def start(self, hand: Pose, posture: str, obj: Pose | None = None) -> None:
+        m, d, ids = self.m, self.d, self.ids
+        mujoco.mj_resetData(m, d)
+        d.mocap_pos[ids["mocap"]], d.mocap_quat[ids["mocap"]] = hand.pos, hand.quat
+        d.qpos[ids["free"] : ids["free"] + 3], d.qpos[ids["free"] + 3 : ids["free"] + 7] = (
+            hand.pos, hand.quat)  # fmt: skip
+        if obj is not None:
+            d.qpos[ids["obj_q"] : ids["obj_q"] + 3] = obj.pos
+            d.qpos[ids["obj_q"] + 3 : ids["obj_q"] + 7] = obj.quat
+        values = HAND_POSTURES[posture]
+        d.ctrl[self.acts] = values
+        for act, v in zip(self.acts, values, strict=True):  # start in the pre-shape, at rest
+            d.qpos[m.jnt_qposadr[m.actuator_trnid[act, 0]]] = v
+        d.qpos[m.jnt_qposadr[m.joint("hand/f2_spread").id]] = values[0]
+        mujoco.mj_forward(m, d)
+
+    def hand_contacts(self) -> set[str]:
+        m, d = self.m, self.d
+        out = set()
+        for c in d.contact[: d.ncon]:
+            b1, b2 = m.body(m.geom_bodyid[c.geom1]).name, m.body(m.geom_bodyid[c.geom2]).name
+            if b1.startswith("hand/") != b2.startswith("hand/"):
+                out.add(b2 if b1.startswith("hand/") else b1)
+        return out
+
+    def run(self, seconds: float, offset=None) -> None:  # noqa: ANN001 - t -> (3,) offset
+        m, d = self.m, self.d
+        start = d.mocap_pos[self.ids["mocap"]].copy()
+        for i in range(int(round(seconds / m.opt.timestep))):
+            if offset is not None:
+                d.mocap_pos[self.ids["mocap"]] = start + offset((i + 1) * m.opt.timestep)
+            mujoco.mj_step(m, d)
+
+    def in_hand(self) -> np.ndarray:
+        d, ids = self.d, self.ids
+        rot = d.xmat[ids["hand"]].reshape(3, 3)
+        return rot.T @ (d.xpos[ids["obj"]] - d.xpos[ids["hand"]])
+
+
+def _smooth(t: float, duration: float) -> float:
+    u = min(t / duration, 1.0)
+    return u * u * (3.0 - 2.0 * u)
+
+
+def _grasp_lift_shake(rig: Rig, close: str) -> tuple[float, float]:
+    """Close (1 s), lift 10 cm (1 s), shake +-2 cm at 2 Hz for 1 s in x and z (phase-shifted):
+    how far the object rose, and the most it moved in the hand during the shake."""
+    z0 = float(rig.d.xpos[rig.ids["obj"]][2])
+    rig.d.ctrl[rig.acts] = HAND_POSTURES[close]
+    rig.run(1.0)
+    rig.run(1.0, lambda t: np.array([0.0, 0.0, LIFT * _smooth(t, 1.0)]))
+    lifted = float(rig.d.xpos[rig.ids["obj"]][2]) - z0
+    held = rig.in_hand()
+    worst = 0.0
+    m, d = rig.m, rig.d
+    start = d.mocap_pos[rig.ids["mocap"]].copy()
+    w = 2.0 * np.pi * SHAKE_HZ
+    for i in range(int(round(SHAKE_S / m.opt.timestep))):
+        t = (i + 1) * m.opt.timestep
+        d.mocap_pos[rig.ids["mocap"]] = start + SHAKE_AMPLITUDE * np.array(
+            [np.sin(w * t), 0.0, np.sin(w * t + 1.0)]
+        )
+        mujoco.mj_step(m, d)
+        worst = max(worst, float(np.linalg.norm(rig.in_hand() - held)))
+    return lifted, worst
+
+
+@pytest.mark.parametrize("posture", sorted(HAND_POSTURES))
+def test_each_posture_is_reached_in_free_air(posture: str) -> None:
+    """From its pre-shape (a close) or from open (a pre-shape, open, closed), as a planner
+    commands them."""
+    rig = Rig(None)
+    start = f"{posture}_pre" if f"{posture}_pre" in HAND_POSTURES else "open"
+    rig.start(Pose(np.array([0.0, 0.0, 1.2]), np.array([0.0, 1.0, 0.0, 0.0])), start)
+    rig.d.ctrl[rig.acts] = HAND_POSTURES[posture]
+    rig.run(1.5)
+    m, d = rig.m, rig.d
+    joints = ("f1_spread", "f1_prox", "f2_prox", "f3_prox")
+    q = np.array([d.qpos[m.jnt_qposadr[m.joint(f"hand/{j}").id]] for j in joints])
+    target = np.asarray(HAND_POSTURES[posture])
+    touching = {b for b in rig.hand_contacts()} | {
+        m.body(m.geom_bodyid[c.geom1]).name for c in d.contact[: d.ncon]
+    }
+    # A full close (2.44 rad) stops where the fingers meet each other: then it must be in contact.
+    reached = np.abs(q - target) < POSTURE_TOL
+    assert reached[0], f"spread {q[0]:.3f} for {target[0]:.3f}"
+    assert reached.all() or touching, f"{posture}: {q.round(3)} for {target}"
+    # The spread is one motor: F2 follows F1 (equality), the distal joints 0.344 x proximal.
+    f2 = d.qpos[m.jnt_qposadr[m.joint("hand/f2_spread").id]]
+    assert f2 == pytest.approx(q[0], abs=0.01)
+    for f in ("f1", "f2", "f3"):
+        dist = d.qpos[m.jnt_qposadr[m.joint(f"hand/{f}_dist").id]]
+        prox = d.qpos[m.jnt_qposadr[m.joint(f"hand/{f}_prox").id]]
+        assert dist == pytest.approx(0.344 * prox, abs=0.01)
+
+
+def _object_start(asset: str) -> Pose:
+    return Pose(np.array([0.0, 0.0, SUPPORT_TOP]), yaw_quat(0.0))
+
+
+@pytest.mark.parametrize("asset", sorted(OBJECT_GRASPS))
+def test_each_object_is_held_through_a_shake(asset: str) -> None:
+    spec = OBJECT_GRASPS[asset]
+    rig = Rig(asset)
+    obj = _object_start(asset)
+    hand = object_grasp_pose(asset, obj)
+    rig.start(hand, f"{spec.grasp}_pre", obj)
+    assert rig.hand_contacts() == set(), "the open hand must not start in contact"
+    lifted, worst = _grasp_lift_shake(rig, spec.grasp)
+    # Lifted with the hand (a rim-pinched plate hangs tilted, so its centre rises a little less).
+    assert lifted > 0.8 * LIFT, f"{asset} rose {lifted * 100:.1f} cm"
+    assert worst < HELD_TOL, f"{asset} moved {worst * 100:.2f} cm in the hand"
+
+
+@pytest.mark.parametrize("asset", ["hh_glass", "hh_saucer"])
+def test_an_open_hand_lifts_nothing(asset: str) -> None:
+    """The check can fail: the same moves with the hand left open leave the object behind."""
+    spec = OBJECT_GRASPS[asset]
+    rig = Rig(asset)
+    obj = _object_start(asset)
+    rig.start(object_grasp_pose(asset, obj), f"{spec.grasp}_pre", obj)
+    lifted, _ = _grasp_lift_shake(rig, f"{spec.grasp}_pre")
+    assert lifted < 0.01
+
+
+def test_a_cup_turned_with_its_handle_under_a_finger_is_refused_by_the_open_hand() -> None:
+    """The cup's grasp puts its handle in the wide gap between F1 and F2: turned a quarter turn,
+    the open hand would come down on the handle."""
+    rig = Rig("hh_cup")
+    obj = _object_start("hh_cup")
+    spec = OBJECT_GRASPS["hh_cup"]
+    turned = Pose(obj.pos, yaw_quat(np.pi / 2))
+    rig.start(object_grasp_pose("hh_cup", obj), f"{spec.grasp}_pre", turned)
+    assert rig.hand_contacts() != set()
