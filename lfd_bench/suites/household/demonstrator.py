@@ -87,6 +87,16 @@ OPEN_S = 0.4
 RETREAT_S = 0.6
 LIFT_M = 0.08
 """Lift straight up off the support before carrying (m)."""
+REFLEX_LATENCY_S = 0.07
+"""When the carried object hits its support, the grip force rises by itself after 60-80 ms:
+a triggered response of the fingers to the sudden load change (Johansson and Westling 1988,
+'Programmed and triggered actions to rapid load changes during precision grip', Exp. Brain Res.
+71: latency 60-80 ms). It is what makes the landing a peak in the fingertip forces (§3, Fig. 2,
+'external forces')."""
+REFLEX_S = 0.2
+"""Duration of the triggered grip response (s; ibid., about 0.15-0.25 s)."""
+REFLEX_DEG = 12.0
+"""How much further the grasping fingers' joints are driven during the response (deg)."""
 REST_S = 1.0
 TAIL_S = 0.5
 RELAXED = hand.posture(
@@ -197,13 +207,12 @@ class HandAddresses:
         self.palm_site = m.site(name("palm_centre")).id
         bodies = [self.palm] + [m.body(name(j)).id for j in hand.JOINTS]
         self.geoms = np.flatnonzero(np.isin(m.geom_bodyid, bodies))
-        self.contype = m.geom_contype[self.geoms].copy()
-        self.conaffinity = m.geom_conaffinity[self.geoms].copy()
 
     def collide(self, on: bool) -> None:
+        """Turn the hand's collisions on (a demonstration) or off (parked)."""
         m = self.model
-        m.geom_contype[self.geoms] = self.contype if on else 0
-        m.geom_conaffinity[self.geoms] = self.conaffinity if on else 0
+        m.geom_contype[self.geoms] = hand.CONTYPE if on else 0
+        m.geom_conaffinity[self.geoms] = hand.CONTYPE if on else 0
 
     def place(self, data: mujoco.MjData, wrist: Pose, q: np.ndarray) -> None:
         """Put the hand at ``wrist`` with joint angles ``q``, at rest (arm and palm together)."""
@@ -268,6 +277,7 @@ class _Person:
         self.q = RELAXED.copy()
         self.watch: str | None = None
         self.touchdown: float | None = None
+        self.reflex_gain: np.ndarray | None = None
 
     # one stroke: wrist and fingers from where they are to a goal along minimum jerk
     def move(self, duration: float, wrist: Pose | None = None, q: np.ndarray | None = None) -> None:
@@ -280,10 +290,19 @@ class _Person:
             pos = w0.pos + u * (w1.pos - w0.pos)
             self.d.mocap_pos[self.h.mocap] = pos + self._tremor(float(self.d.time))
             self.d.mocap_quat[self.h.mocap] = slerp(w0.quat, w1.quat, u)
-            self.d.ctrl[self.h.act] = q0 + u * (q1 - q0)
+            self.d.ctrl[self.h.act] = q0 + u * (q1 - q0) + self._reflex(float(self.d.time))
             mujoco.mj_step(self.m, self.d)
             self._sample()
         self.wrist, self.q = Pose(w1.pos.copy(), w1.quat.copy()), q1.copy()
+
+    def _reflex(self, t: float) -> np.ndarray:
+        """The triggered grip response's extra servo target at time ``t`` (zero outside it)."""
+        if self.touchdown is None or self.reflex_gain is None:
+            return 0.0 * self.q
+        u = (t - self.touchdown - REFLEX_LATENCY_S) / REFLEX_S
+        if not 0.0 <= u <= 1.0:
+            return 0.0 * self.q
+        return self.reflex_gain * np.sin(np.pi * u)
 
     def _tremor(self, t: float) -> np.ndarray:
         out = np.zeros(3)
@@ -332,7 +351,7 @@ class _Person:
         st = self.stage
         obj = st.object_pose(action.object)
         radius, height = st.size(action.object)
-        g = hand.hand_grasp(action.grasp, round(radius, 4), round(height, 4))
+        g = hand.hand_grasp(action.grasp, round(radius, 4), round(height, 4), action.grip_height)
         heading = np.radians(action.approach_deg)
         grasp_frame = Pose(obj.pos.copy(), yaw_quat(heading))
         wrist_grasp = grasp_frame @ g.wrist
@@ -367,11 +386,12 @@ class _Person:
         self.move(action.transfer_s * 0.5, self._jittered(mid, 2.0))
         self.move(action.transfer_s * 0.5, self._jittered(over))
         self.watch, self.touchdown = action.object, None
+        self.reflex_gain = np.radians(REFLEX_DEG) * np.sign(g.closed - g.contact)
         self.move(LOWER_S, press)
         self.move(PRESS_S)
-        self.watch = None
+        self.watch, self.reflex_gain = None, None
         t_release = float(self.d.time)
-        self.move(OPEN_S, q=g.preshape)
+        self.move(OPEN_S, q=g.release)
         retreat_dir = approach if g.approach[2] == 0 else np.array([0.0, 0.0, -1.0])
         retreat = Pose(self.wrist.pos - 0.08 * retreat_dir + np.array([0, 0, 0.03]), self.wrist.quat)
         self.move(RETREAT_S, retreat)
@@ -533,6 +553,26 @@ def stage_of(scene: Scene) -> Stage:
     return stage
 
 
+def record_script(scene: Scene, script: GloveScript, seed: int) -> Demonstration:
+    """Set the task's scene up for the demonstration (objects placed as the task draws them
+    for ``seed``, the robot parked where the script says), perform and measure the script, and
+    judge the person's own result with the task's predicate."""
+    from lfd_bench.evaluation.success import evaluate_success
+    from lfd_bench.sim.placement import demo_placement
+
+    scene.reset(demo_placement(scene.task), np.random.default_rng(seed))
+    if script.person.robot_park is not None and scene.robot.base_joints:
+        x, y, yaw = script.person.robot_park
+        scene.set_base_pose(Pose(np.array([x, y, 0.0]), yaw_quat(np.radians(yaw))))
+        mujoco.mj_forward(scene.model, scene.data)
+    demo = record_on_stage(stage_of(scene), script, seed, scene.task.id)
+    mujoco.mj_step(scene.model, scene.data, nstep=int(0.3 / scene.model.opt.timestep))
+    success, failure, _ = evaluate_success(scene)
+    demo.meta["task_success"] = bool(success)
+    demo.meta["task_failure"] = failure
+    return demo
+
+
 class GlovePerson(Demonstrator):
     """A person demonstrating with one instrumented hand (§3): the learner gets the glove, the
     tracker, the fingertip forces and the camera head's views, never the person's true motion."""
@@ -556,26 +596,7 @@ class GlovePerson(Demonstrator):
         load_glove_script(script_path(task.script_id))
 
     def record(self, scene: Scene, seed: int) -> Demonstration:
-        from lfd_bench.sim.placement import demo_placement
-
-        script = load_glove_script(script_path(scene.task.script_id))
-        scene.reset(demo_placement(scene.task), np.random.default_rng(seed))
-        if script.person.robot_park is not None and scene.robot.base_joints:
-            x, y, yaw = script.person.robot_park
-            scene.set_base_pose(Pose(np.array([x, y, 0.0]), yaw_quat(np.radians(yaw))))
-            mujoco.mj_forward(scene.model, scene.data)
-        demo = record_on_stage(stage_of(scene), script, seed, scene.task.id)
-        try:
-            from lfd_bench.evaluation.success import evaluate_success
-
-            mujoco.mj_step(scene.model, scene.data, nstep=int(0.3 / scene.model.opt.timestep))
-            success, failure, _ = evaluate_success(scene)
-            demo.meta["task_success"] = bool(success)
-            demo.meta["task_failure"] = failure
-        except Exception as exc:  # noqa: BLE001 - the person's record stands without a verdict
-            demo.meta["task_success"] = None
-            demo.meta["task_failure"] = f"not judged ({type(exc).__name__})"
-        return demo
+        return record_script(scene, load_glove_script(script_path(scene.task.script_id)), seed)
 
     def metrics(self, demo: Demonstration) -> dict[str, float]:
         actions = demo.meta.get("truth/actions", [])

@@ -71,6 +71,8 @@ Matev and de Groot 1970, J. Hand Surg.: tip pinch 5-8 kgf maximum; a holding gri
 FINGER_KV = 0.05
 """Joint damping (N m s / rad) of the finger servos."""
 
+CONTYPE = 1
+"""Collision bits of the hand's geoms: bit 1, as robots and furniture (objects carry 1 and 2)."""
 PREFIX = "glove"
 """Name prefix of every element :func:`add_hand` adds."""
 
@@ -172,8 +174,8 @@ def _thumb() -> tuple[Joint, ...]:
     cmc = tuple(WRIST_CREASE + np.array([0.006, 0.020, 0.012]))
     rest = (0.8676, -0.2028, 0.2855, 0.3529)
     return (
-        Joint("thumb_cmc_abd", cmc, (0.0, 1.0, 0.0), (-20.0, 50.0), quat=rest),
-        Joint("thumb_cmc_flex", (0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (-20.0, 50.0)),
+        Joint("thumb_cmc_abd", cmc, (0.0, 1.0, 0.0), (-25.0, 50.0), quat=rest),
+        Joint("thumb_cmc_flex", (0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (-35.0, 50.0)),
         Joint("thumb_cmc_rot", (0.0, 0.0, 0.0), (0.0, 0.0, 1.0), (-30.0, 30.0), length=meta,
               radius=r * 1.25),
         Joint("thumb_mcp", (0.0, 0.0, meta), (1.0, 0.0, 0.0), (-10.0, 60.0), length=prox, radius=r),
@@ -343,6 +345,7 @@ def add_hand(arena: mjcf.RootElement, park: tuple[float, float, float] = (0.0, 0
         size=(PALM_THICKNESS / 2, HAND_BREADTH / 2 - 0.004, half_len),
         pos=WRIST_CREASE + np.array([0.0, 0.0, half_len]), mass=PALM_MASS * 0.6,
         rgba=SKIN, friction=(SKIN_FRICTION, PAD_TORSION, 0.0001), condim=4,
+        contype=CONTYPE, conaffinity=CONTYPE,
     )  # fmt: skip
     palm.add("site", name=body_name("palm_centre"), pos=PALM_CENTRE, size=[0.004], group=5)
     finger_mass = PALM_MASS * 0.4 / 15
@@ -361,6 +364,7 @@ def add_hand(arena: mjcf.RootElement, park: tuple[float, float, float] = (0.0, 0
                     fromto=(0, 0, 0.0, 0, 0, joint.length - joint.radius * 0.6),
                     size=[joint.radius], mass=finger_mass, rgba=SKIN,
                     friction=(SKIN_FRICTION, PAD_TORSION, 0.0001), condim=4,
+                    contype=CONTYPE, conaffinity=CONTYPE,
                 )  # fmt: skip
             else:
                 parent.add("inertial", pos=(0, 0, 0), mass=0.002, diaginertia=[1e-7] * 3)
@@ -436,7 +440,7 @@ def solve_centred(
         c = x[n:] if centre is not None else c0
         tips = fingertips_local(q)[rows]
         pull = 0.004 * (x[:n] - q_init[idx])
-        return np.concatenate([(tips - goal - c).ravel(), pull, 0.2 * (c - c0)])
+        return np.concatenate([(tips - goal - c).ravel(), pull, 0.2 * (c - c0) * [4.0, 1.0, 1.0]])
 
     x0 = np.clip(q_init[idx], lo + 1e-6, hi - 1e-6)
     if centre is not None:
@@ -456,7 +460,9 @@ def posture(**deg: float) -> np.ndarray:
     return q
 
 
-CURLED = {f"{f}_{j}": v for f in FINGERS[1:] for j, v in (("mcp", 75), ("pip", 85), ("dip", 55))}
+OPEN_HAND = posture(thumb_cmc_flex=-15.0, **{f"{f}_mcp": 10.0 for f in ("index", "middle", "ring", "little")})
+"""The open hand: fingers nearly straight, the thumb abducted radially in the palm's plane."""
+CURLED = {f"{f}_{j}": v for f in FINGERS[1:] for j, v in (("mcp", 90), ("pip", 100), ("dip", 70))}
 """A finger that takes no part in a grasp, curled into the palm (degrees)."""
 
 
@@ -467,9 +473,9 @@ class HandGrasp:
     ``wrist`` is the receiver's pose in the *grasp frame* (the object's position at its base,
     x horizontal along the approach, z up); ``approach`` the unit direction (grasp frame) the
     hand moves along for the last few centimetres; ``preshape`` the open hand on the way in,
-    ``contact`` the posture with the fingertips on the object's surface and ``closed`` the
+    ``contact`` the posture with the fingertips on the object's surface, ``closed`` the
     servo target a little inside it (what squeezes: the fingers stop on the surface, and the
-    servos' error is the grip force)."""
+    servos' error is the grip force) and ``release`` the open hand that lets go."""
 
     grasp_type: str
     wrist: Pose
@@ -479,6 +485,17 @@ class HandGrasp:
     closed: np.ndarray
     fingers: tuple[str, ...]
 
+    @property
+    def release(self) -> np.ndarray:
+        """The hand that lets go: the grasping fingers straight, the thumb in the palm's plane
+        (from the grasp they extend away from the object); fingers curled out of the grasp
+        stay curled (straightening, they would sweep through the object)."""
+        out = self.contact.copy()
+        for i, name in enumerate(JOINTS):
+            if name.split("_")[0] in self.fingers:
+                out[i] = OPEN_HAND[i]
+        return out
+
 
 SQUEEZE_DEG = 18.0
 """How far past the contact posture the closing target flexes each joint of the grasping
@@ -487,36 +504,41 @@ Johansson 1984, Exp. Brain Res. 53: grip forces of 2-8 N for objects of 200-400 
 _FLEXORS = ("_mcp", "_pip", "_dip", "_ip", "thumb_cmc_abd", "thumb_cmc_flex")
 
 
-def _squeeze(contact: np.ndarray, fingers: tuple[str, ...]) -> np.ndarray:
-    """The closing target: every flexing joint of the grasping fingers :data:`SQUEEZE_DEG`
-    past the contact posture (within range)."""
+def _squeeze(contact: np.ndarray, fingers: tuple[str, ...], deg: float = SQUEEZE_DEG) -> np.ndarray:
+    """The closing target: every flexing joint of the grasping fingers ``deg`` past the
+    contact posture (within range); a negative ``deg`` opens the hand from it."""
     lo, hi = joint_ranges().T
     out = contact.copy()
     for i, name in enumerate(JOINTS):
         if name.split("_")[0] in fingers and any(name.endswith(k) or name == k for k in _FLEXORS):
-            out[i] += np.radians(SQUEEZE_DEG)
+            out[i] += np.radians(deg)
     return np.clip(out, lo, hi)
+
+
 _SIDE_AXES = np.column_stack([[1.0, 0, 0], [0, 0, 1.0], [0, -1.0, 0]])
 """Side grasps: palm facing along the approach (x), thumb up (y), fingers round the object."""
 _TOP_AXES = np.column_stack([[0, 0, -1.0], [0, 1.0, 0], [1.0, 0, 0]])
 """Top grasps: palm down, fingers pointing along the approach, thumb on the near side."""
 
 
-def _wrap(grasp_type: str, radius: float, height: float, spread: float) -> HandGrasp:
+def _wrap(
+    grasp_type: str, radius: float, height: float, spread: float, grip: float | None = None
+) -> HandGrasp:
     """A power grasp from the side (Cutkosky 1989: medium wrap; power sphere with the fingers
     spread): the object against the palm, the fingers round its far side, the thumb over them.
     ``spread`` (deg) abducts the fingers (0 for the prismatic wrap)."""
-    axis = np.array([PALM_CENTRE[0] + radius + 0.003, -0.012, 0.022])
-    grip_h = min(0.045, 0.45 * height)
+    axis = np.array([PALM_CENTRE[0] + radius + 0.003, -0.012, 0.045])
+    grip_h = min(0.045, 0.45 * height) if grip is None else grip
     wrist = Pose(np.array([0.0, 0.0, grip_h]) - _SIDE_AXES @ axis, _mat_quat(_SIDE_AXES))
     spread_y = {"index": 0.6, "middle": 0.0, "ring": -0.6, "little": -1.2}
-    base = posture(thumb_cmc_flex=-15.0)
+    base = posture(thumb_cmc_flex=-15.0, **{f"{f}_{j}": v for f in FINGERS[1:]
+                                          for j, v in (("mcp", 45), ("pip", 50), ("dip", 25))})
 
     def targets(inset: float) -> dict[str, np.ndarray]:
         rr = radius - inset
         out = {}
         for f in FINGERS[1:]:
-            phi = np.radians(200.0)
+            phi = np.radians(175.0)
             y = _MCP_Y[f] + np.radians(spread) * 0.09 * spread_y[f]
             out[f] = axis + np.array([-rr * np.cos(phi), y + 0.012, rr * np.sin(phi)])
         out["thumb"] = axis + np.array([rr * 0.87, 0.03, rr * 0.5])
@@ -529,17 +551,23 @@ def _wrap(grasp_type: str, radius: float, height: float, spread: float) -> HandG
     tip = fingertips_local(contact)[0]
     inward = np.array([axis[0] - tip[0], 0.0, axis[2] - tip[2]])
     closed = solve_posture({"thumb": tip + 0.015 * inward / np.linalg.norm(inward)}, closed)
-    preshape = base + 0.25 * (contact - base)
-    preshape[[JOINTS.index(n) for n in ("thumb_cmc_abd", "thumb_cmc_rot")]] = 0.0
+    preshape = OPEN_HAND.copy()
     return HandGrasp(grasp_type, wrist, np.array([1.0, 0, 0]), preshape, contact, closed, FINGERS)
 
 
-def _top(grasp_type: str, width: float, grip_height: float) -> HandGrasp:
-    """A precision grasp from above (Cutkosky 1989: thumb-index pinch; tripod with the thumb
-    against index and middle): the fingertips on the object's sides at ``grip_height``,
-    across ``width``, the thumb on the near side."""
-    centre = np.array([0.075, 0.012, 0.07])
-    fingers = ("thumb", "index") if grasp_type == "thumb_index" else ("thumb", "index", "middle")
+def _top(
+    grasp_type: str, width: float, grip_height: float, reach: float = 0.0, depth: float = 0.075
+) -> HandGrasp:
+    """A grasp from above (Cutkosky 1989: thumb-index pinch; tripod with the thumb against
+    index and middle; circular power with all five): the fingertips on the object's sides at
+    ``grip_height``, across ``width``, the thumb on the near side; ``reach`` moves the grasp
+    that far towards the person from the object's centre (a rim pinch); ``depth`` is how far
+    below the palm's back the fingertips meet (m, the solver keeps near it): deeper for a flat
+    object, so that the fingers curled out of the grasp stay above it."""
+    centre = np.array([depth, 0.012, 0.07])
+    fingers = {"thumb_index": ("thumb", "index"), "tripod": ("thumb", "index", "middle")}.get(
+        grasp_type, FINGERS
+    )
     curl = {k: v for k, v in CURLED.items() if k.split("_")[0] not in fingers}
     base = posture(**curl)
     a = np.radians(28.0)
@@ -548,6 +576,12 @@ def _top(grasp_type: str, width: float, grip_height: float) -> HandGrasp:
         out = {"thumb": c + np.array([0.0, 0.0, -half])}
         if grasp_type == "thumb_index":
             out["index"] = c + np.array([0.0, 0.0, half])
+        elif grasp_type == "power_sphere":
+            # All four fingers spread round the far half of the rim (Cutkosky's circular
+            # power grasp from above), the thumb opposite.
+            for f, deg in zip(FINGERS[1:], (50.0, 17.0, -17.0, -50.0), strict=True):
+                b = np.radians(deg)
+                out[f] = c + half * np.array([0.0, np.sin(b), np.cos(b)])
         else:
             out["index"] = c + half * np.array([0.0, np.sin(a), np.cos(a)])
             out["middle"] = c + half * np.array([0.0, -np.sin(a), np.cos(a)])
@@ -556,10 +590,12 @@ def _top(grasp_type: str, width: float, grip_height: float) -> HandGrasp:
     # The grasp centre in the hand is solved with the posture: where this hand's fingers span
     # the object most naturally (a person adjusts how deep the hand goes to the object's size).
     zero = np.zeros(3)
-    contact, centre = solve_centred(targets(width / 2, zero), base, centre)
+    # The pad centres sit 4 mm inside the skin (:func:`_pad`): at contact they are that far out.
+    contact, centre = solve_centred(targets(width / 2 + 0.004, zero), base, centre)
     closed = _squeeze(contact, fingers)
-    preshape = solve_posture(targets(width / 2 + 0.025, centre), contact)
-    wrist = Pose(np.array([0.0, 0.0, grip_height]) - _TOP_AXES @ centre, _mat_quat(_TOP_AXES))
+    preshape = solve_posture(targets(width / 2 + 0.03, centre), contact)
+    point = np.array([-reach, 0.0, grip_height])
+    wrist = Pose(point - _TOP_AXES @ centre, _mat_quat(_TOP_AXES))
     return HandGrasp(grasp_type, wrist, np.array([0, 0, -1.0]), preshape, contact, closed, fingers)
 
 
@@ -569,22 +605,37 @@ def _mat_quat(mat: np.ndarray) -> np.ndarray:
     return mat_to_quat(mat)
 
 
+FLAT_DEPTH = 0.09
+"""Fingertips' meeting point below the receiver for a flat object (m): the palm 6 cm above it,
+so fingers curled into the palm (ring, little) clear its rim (they reach about 5 cm below it)."""
+RIM_RADIUS = 0.09
+"""Round flat objects wider than this (m, radius) are pinched at their rim, not across: an
+adult's thumb-to-middle span is about 15-18 cm (Garrett 1971), the hand's solved span less."""
+RIM_PINCH = 0.03
+"""Width pinched at a rim (m): the rim's slope from the well to the edge."""
 GRASP_TYPES = ("thumb_index", "tripod", "power_sphere", "medium_wrap")
 """The grasp types this hand performs (the four of the paper's Fig. 7)."""
 
 
 @cache
-def hand_grasp(grasp_type: str, radius: float, height: float) -> HandGrasp:
-    """The hand's grasp of a round object (``radius``, ``height``, m) of a grasp type."""
+def hand_grasp(
+    grasp_type: str, radius: float, height: float, grip: float | None = None
+) -> HandGrasp:
+    """The hand's grasp of a round object (``radius``, ``height``, m) of a grasp type, taken
+    ``grip`` above its base (None: the grasp type's own height)."""
     if grasp_type == "medium_wrap":
-        return _wrap(grasp_type, radius, height, spread=0.0)
-    if grasp_type == "power_sphere":
-        return _wrap(grasp_type, radius, height, spread=12.0)
-    if grasp_type in ("thumb_index", "tripod"):
+        return _wrap(grasp_type, radius, height, spread=0.0, grip=grip)
+    if grasp_type in ("thumb_index", "tripod", "power_sphere"):
         # Fingertips 1.5 cm below a tall object's rim; on a flat one (a saucer) near its top
         # edge, the pads clear of the table.
-        grip = height - 0.015 if height > 0.05 else max(height - 0.005, 0.012)
-        return _top(grasp_type, 2 * radius, grip)
+        if radius > RIM_RADIUS:
+            # Wider than the hand spans (a dinner plate): pinched at the near rim, the thumb
+            # outside its edge, the finger(s) in the well against the rim.
+            grip = height - 0.004 if grip is None else grip
+            return _top(grasp_type, RIM_PINCH, grip, radius - RIM_PINCH / 2 + 0.004, FLAT_DEPTH)
+        if grip is None:
+            grip = height - 0.015 if height > 0.05 else max(height - 0.001, 0.012)
+        return _top(grasp_type, 2 * radius, grip, depth=FLAT_DEPTH if height < 0.05 else 0.075)
     from lfd_bench.exceptions import UnknownNameError
 
     raise UnknownNameError("hand grasp type", grasp_type, GRASP_TYPES)

@@ -16,6 +16,8 @@ demonstration as a list of pick-and-place actions of one hand, each with
   optional (round objects keep theirs);
 * ``transfer_height`` (m, default 0.15): how high above the higher of pick and place the
   object is carried; ``approach_distance`` (m, default 0.10): length of the final approach;
+* ``grip_height`` (m, optional): where on the object the hand takes it, above its base (a
+  side grasp above a tray's walls);
 * ``reach_s``, ``transfer_s`` (s): nominal durations of the reach and the carry; the grasp,
   lift, set-down and release take fixed human times (:mod:`.demonstrator`).
 
@@ -43,7 +45,7 @@ from lfd_bench.suites.household.streams import CUTKOSKY, DEMONSTRATOR
 
 _TOP = {"task", "demonstrator", "version", "demonstrations", "person", "variability", "action"}
 _ACTION = {"object", "grasp", "approach_deg", "place", "transfer_height", "approach_distance",
-           "reach_s", "transfer_s"}  # fmt: skip
+           "reach_s", "transfer_s", "grip_height"}  # fmt: skip
 _PLACE = {"frame", "pos", "yaw_deg"}
 _PERSON = {"rest", "rest_frame", "camera", "camera_target", "transmitter", "robot_park"}
 _VARIABILITY = {"speed", "via_jitter_mm", "tremor_mm"}
@@ -72,6 +74,8 @@ class PickPlace:
     approach_distance: float = 0.10
     reach_s: float = 1.2
     transfer_s: float = 1.5
+    grip_height: float | None = None
+    """Where on the object the hand takes it (m above its base; None: the grasp type's own)."""
 
 
 @dataclass(frozen=True)
@@ -178,6 +182,7 @@ def _action(raw: Any, where: str) -> PickPlace:
         approach_distance=_positive(raw, "approach_distance", where, 0.10),
         reach_s=_positive(raw, "reach_s", where, 1.2),
         transfer_s=_positive(raw, "transfer_s", where, 1.5),
+        grip_height=_positive(raw, "grip_height", where, 1.0) if "grip_height" in raw else None,
     )
 
 
