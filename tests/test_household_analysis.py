@@ -498,3 +498,23 @@ def test_fusion_on_recorded_demonstration() -> None:
         np.mean(np.sum((_interp(demo.stream("tracker/wrist"), pre.t) - truth) ** 2, axis=1))
     )
     assert fused < tracker
+
+
+def test_recorded_carried_objects_are_identified_and_chained() -> None:
+    from lfd_bench.suites.household import room
+    from lfd_bench.suites.household.learner.segmentation import match
+
+    demo = recorded()
+    truth = [a for a in demo.meta["truth/actions"] if _carried(demo, a)]
+    if not truth:
+        pytest.skip("the recorded demonstration carried no object (its grasps slipped)")
+    supports = (room.COUNTER, room.TRAY, room.TABLE.moved(room.table_pose()), room.SHELF)
+    an = analyse(demo, supports)
+    pairs = match([a.interval for a in an.actions], truth)
+    assert len(pairs) == len(truth)
+    for i, j in pairs:
+        assert an.actions[i].obj == truth[j]["object"]
+        assert an.actions[i].mapped is not None
+    tree = build_tree(an, demo.task)
+    assert len(tree.operators()) == 2 * len(an.actions)
+    assert MacroOp.from_json(tree.to_json()).to_dict() == tree.to_dict()

@@ -50,9 +50,6 @@ PEAK_SEPARATION_S = 0.3
 """Two closing motions are separate when their speed peaks are this far apart."""
 SEARCH_AFTER_S = 0.6
 """How far after a release crossing the opening motion may peak."""
-REFINE_S = 0.3
-"""How far before a release crossing the opening motion may peak, and after it the hand may
-start opening."""
 CONTACT_LAG_S = 0.6
 """How long after the force onset the closing motion may peak and, after its peak, come to rest
 (the fingertips may touch during the approach, before the hand closes; closing to a stable grip
@@ -244,25 +241,49 @@ def _local_maxima(x: np.ndarray, sep: int) -> np.ndarray:
     return np.array(sorted(kept), dtype=int)
 
 
-def _release_instant(
-    s: np.ndarray, c: np.ndarray, t: np.ndarray, off: int, peak_min: float, floor: float
-) -> int | None:
-    """Where the opening motion around force offset ``off`` starts (the end of the velocity
-    minimum before the opening peak), or None without an opening motion."""
-    lo = int(np.searchsorted(t, t[off] - REFINE_S))
-    hi = int(np.searchsorted(t, t[off] + SEARCH_AFTER_S))
-    if hi <= lo + 2:
-        return None
-    peak = lo + int(np.argmax(np.where(c[lo:hi] < 0, s[lo:hi], 0.0)))  # the hand opening
-    if s[peak] < peak_min:
-        return None
-    start = max(0, int(np.searchsorted(t, t[off] - REFINE_S - SEARCH_BEFORE_S)))
+def _rest_before(s: np.ndarray, t: np.ndarray, peak: int, floor: float) -> int | None:
+    """Where the motion peaking at ``peak`` started (the end of the velocity minimum before)."""
+    start = max(0, int(np.searchsorted(t, t[peak] - CONTACT_LAG_S)))
     low = np.nonzero(s[start : peak + 1] <= _level(s, peak, floor))[0]
     if len(low):
         return start + int(low[-1])
     minima = _local_minima(s[start : peak + 1]) + start
     minima = minima[s[minima] < MINIMUM_FRACTION * s[peak]]
     return int(minima[-1]) if len(minima) else None
+
+
+def _release_instant(
+    s: np.ndarray,
+    c: np.ndarray,
+    f: np.ndarray,
+    t: np.ndarray,
+    grasp: int,
+    off: int,
+    peak_min: float,
+    floor: float,
+) -> int | None:
+    """Where the opening motion that lets go starts, or None without one: of the opening
+    motions (speed peaks while the flexion rate is negative) from :data:`CONTACT_LAG_S` before
+    the force has gone to :data:`SEARCH_AFTER_S` after, the one across which the summed force
+    falls most (a fingertip brushing the object as the hand withdraws makes a second, small
+    one)."""
+    lo = max(grasp + 1, int(np.searchsorted(t, t[off] - CONTACT_LAG_S)))
+    hi = int(np.searchsorted(t, t[off] + SEARCH_AFTER_S))
+    if hi <= lo + 2:
+        return None
+    opening = np.where(c[lo:hi] < 0, s[lo:hi], 0.0)
+    sep = int(round(PEAK_SEPARATION_S * (len(t) - 1) / (t[-1] - t[0])))
+    peaks = [lo + int(i) for i in _local_maxima(opening, sep) if opening[i] >= peak_min]
+    step = int(round(MERGE_S * (len(t) - 1) / (t[-1] - t[0])))
+    best, drop_best = None, -np.inf
+    for peak in peaks:
+        start = _rest_before(s, t, peak, floor)
+        if start is None or start <= grasp:
+            continue
+        drop = f[max(0, start - step)] - f[min(len(f) - 1, peak + 2 * step)]
+        if drop > drop_best:
+            best, drop_best = start, drop
+    return best
 
 
 def segment(pre: Preprocessed) -> list[GraspInterval]:
@@ -287,9 +308,9 @@ def segment(pre: Preprocessed) -> list[GraspInterval]:
         g = _grasp_instant(s, c, fsum, t, on, off, peak_min, floor)
         if g is None:
             continue  # no closing motion, or a contact over before the hand closed: no grasp
-        r = _release_instant(s, c, t, off, peak_min, floor)
-        refined_r = r is not None and t[off] - CONTACT_LAG_S <= t[r] <= t[off] + REFINE_S and r > g
-        r_i = r if refined_r and r is not None else off
+        r = _release_instant(s, c, fsum, t, g, off, peak_min, floor)
+        refined_r = r is not None
+        r_i = r if r is not None else off
         out.append(
             GraspInterval(
                 float(t[g]), float(t[r_i]), float(t[on]), float(t[off]), True, bool(refined_r)
