@@ -356,3 +356,31 @@ def test_one_lay_table_trial_of_macro_ops_runs_through_the_harness():
     if result.metrics.get("plan_found"):
         assert "placement_error_mm" in result.metrics, "the predicate judged the trial"
         assert result.metrics["plan/localisation_error_mm"] < 20.0
+
+
+def test_the_rooms_laser_map_is_what_the_robots_laser_sees():
+    """The robot's 61 rangefinders in the composed room, read at the true base pose without
+    noise, land on the map's outlines (the walls, counter and cupboard, the table's legs and
+    chair bases where the table stands): a map that drifts from the scene file shows here."""
+    from lfd_bench.harness.trial import prepare
+    from lfd_bench.sim.scene import Scene
+    from lfd_bench.suites.household.learner.learner import _planar, room_map
+    from lfd_bench.suites.household.learner.localization import (
+        _distances,
+        _moved_segments,
+        _origins,
+        scan_from_scene,
+    )
+    from lfd_bench.tasks import get_task
+
+    scene = Scene(get_task("household/lay-table-v1"))
+    prepare(scene, 3)
+    base = scene.arm_q()[:3]
+    room = room_map(_planar(scene.fixture_pose("table")))
+    segments = np.concatenate([map_segments(room.laser),
+                               _moved_segments(map_segments(room.table_laser), room.table)])
+    scan = scan_from_scene(scene.model, scene.data.qpos, "albert/", "albert", None, 8.0)
+    keep = np.isfinite(scan.ranges)
+    assert keep.sum() >= 50
+    d = _distances(scan.points(base)[keep], segments, _origins(scan, base)[keep])
+    assert np.median(d) < 0.002 and np.quantile(d, 0.9) < 0.01

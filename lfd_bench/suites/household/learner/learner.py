@@ -172,10 +172,6 @@ def _pose3(xyyaw: Sequence[float]) -> Pose:
 
 LASER_HEIGHT_M = 0.3
 """Height of the laser's plane (the robot's ``LASER_POS``): the boxes spanning it are mapped."""
-COUNTER_SETBACK_M = 0.02
-"""How far the counter's base stands behind its worktop's front edge, what the laser's plane
-cuts (the scene file's ``counter_base`` front face at y = 1.42 under a worktop edge at 1.40):
-``room.COUNTER`` is the worktop. Mapped at the edge, every scan read 2 cm off."""
 CHAIR_BASE_HALF_M = 0.2
 """Half size of a chair's base under its seat, what the laser's plane cuts (the scene file's
 ``chair_*_base``: 0.4 m square under a 0.45 m seat); ``room.CHAIRS`` are the seats."""
@@ -189,10 +185,8 @@ def room_map(table: Sequence[float] | None = None) -> RoomMap:
     nominal = _planar(room.table_pose(None))
     where = nominal if table is None else np.asarray(table, dtype=float)
     table_pose = _pose3(where)
-    counter = replace(room.COUNTER, center=(room.COUNTER.center[0],
-                      room.COUNTER.center[1] + COUNTER_SETBACK_M))  # fmt: skip
     static = tuple(
-        _rect(b) for b in (*room.WALLS, counter, room.CUPBOARD)
+        _rect(b) for b in (*room.WALLS, room.COUNTER, room.CUPBOARD)
         if b.bottom <= LASER_HEIGHT_M <= b.top
     )  # fmt: skip
     chairs = tuple(replace_half(c, CHAIR_BASE_HALF_M) for c in room.CHAIRS)
@@ -393,6 +387,10 @@ def drive_tuck(robot_name: str) -> np.ndarray:
     raise PlanningError(f"robot {robot_name!r}: no tucked arm pose above the furniture")
 
 
+SEED_ITERS = 25
+"""IK iterations each seed gets before the closest is solved on."""
+SEED_ROT_M = 0.1
+"""Metres of position error one radian of orientation error counts as when seeds are ranked."""
 BASE_TRIES = 30
 """Base poses tried per grasp (or put-down) variant before the next variant."""
 REACH_MARGIN_M = 0.02
@@ -582,14 +580,11 @@ class TrialPlanner:
         qs = []
         q = np.asarray(q_init, dtype=float)
         for k, pose in enumerate(poses):
-            seeds = (q,) if k else (q, *ik_seeds(self.robot.name))
-            for seed in seeds:  # the first pose from afar: the arm's typical postures too
-                try:
-                    q = self.planner.solve(pose, seed)
-                    break
-                except PlanningError:
-                    continue
-            else:
+            if k == 0:  # from afar: the seed (and the arm's typical postures) that gets closest
+                q = self._best_seed(pose, (q, *ik_seeds(self.robot.name)))
+            try:
+                q = self.planner.solve(pose, q)
+            except PlanningError:
                 self._why[f"IK fails at hand pose {k}"] += 1
                 return None
             qs.append(q)
@@ -597,6 +592,20 @@ class TrialPlanner:
             self._why["arm collides at the first hand pose"] += 1
             return None
         return qs
+
+    def _best_seed(self, pose: Pose, seeds: Sequence[np.ndarray]) -> np.ndarray:
+        """The seed whose first :data:`SEED_ITERS` IK iterations get the hand nearest ``pose``
+        (position error plus :data:`SEED_ROT_M` per radian), advanced that far: one full solve
+        instead of one per seed (differential IK from a hand pointing down seldom finds one
+        pointing forward; most seeds' failures cost the full iteration budget)."""
+        best, best_err = np.asarray(seeds[0], dtype=float), np.inf
+        for seed in seeds:
+            q, pos_err, rot_err = self.planner._solve(pose, np.asarray(seed, dtype=float),
+                                                      SEED_ITERS)  # fmt: skip
+            err = pos_err + SEED_ROT_M * rot_err
+            if err < best_err:
+                best, best_err = q, err
+        return best
 
     def _within_reach(self, base: np.ndarray, poses: Sequence[Pose]) -> bool:
         """A cheap test before any IK: every hand pose's wrist centre within the

@@ -21,6 +21,7 @@ from __future__ import annotations
 import heapq
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from itertools import product
 
 import numpy as np
 
@@ -203,17 +204,27 @@ def _wrap(a: float) -> float:
 def drive_legs(waypoints: Sequence[np.ndarray], yaw_start: float, yaw_goal: float
                ) -> list[tuple[str, np.ndarray, np.ndarray]]:  # fmt: skip
     """The legs of a drive through ``waypoints``: ("turn", from, to) and ("straight", from, to)
-    as (x, y, yaw) poses. Each straight leg is driven forward or backward, whichever needs less
-    turning (a differential drive may reverse, never slide sideways)."""
+    as (x, y, yaw) poses. Each straight leg is driven forward or backward (a differential drive
+    may reverse, never slide sideways), the choice over all legs that turns least in total,
+    the final turn to ``yaw_goal`` included."""
+    segs = [(np.asarray(a, dtype=float), np.asarray(b, dtype=float))
+            for a, b in zip(waypoints[:-1], waypoints[1:], strict=True)
+            if np.linalg.norm(np.asarray(b) - a) >= 1e-6]  # fmt: skip
+    headings = [float(np.arctan2(*(b - a)[::-1])) for a, b in segs]
+    best, best_cost = (), np.inf
+    for choice in product((0.0, np.pi), repeat=len(headings)):
+        yaw, cost = float(yaw_start), 0.0
+        for h, flip in zip(headings, choice, strict=True):
+            turn = _wrap(h + flip - yaw)
+            cost += abs(turn)
+            yaw += turn
+        cost += abs(_wrap(yaw_goal - yaw))
+        if cost < best_cost - 1e-9:
+            best, best_cost = choice, cost
     legs: list[tuple[str, np.ndarray, np.ndarray]] = []
     yaw = float(yaw_start)
-    for a, b in zip(waypoints[:-1], waypoints[1:], strict=True):
-        delta = np.asarray(b) - a
-        if np.linalg.norm(delta) < 1e-6:
-            continue
-        heading = float(np.arctan2(delta[1], delta[0]))
-        forward, backward = _wrap(heading - yaw), _wrap(heading + np.pi - yaw)
-        turn = forward if abs(forward) <= abs(backward) else backward
+    for (a, b), h, flip in zip(segs, headings, best, strict=True):
+        turn = _wrap(h + flip - yaw)
         if abs(turn) > 1e-6:
             legs.append(("turn", np.array([*a, yaw]), np.array([*a, yaw + turn])))
             yaw += turn
