@@ -30,6 +30,19 @@ def predicate(fn: Predicate) -> Predicate:
     return fn
 
 
+def per_step_impacts(fn: Predicate) -> Predicate:
+    """Mark a predicate that judges impacts (:attr:`Scene.object_peak_force`): the executor then
+    logs contact forces at every physics step, not only at the 25 Hz trace samples (it costs
+    tens of microseconds a step, so only the tasks that need it pay)."""
+    fn.per_step_impacts = True  # type: ignore[attr-defined]
+    return fn
+
+
+def wants_impacts(name: str) -> bool:
+    """Does the registered predicate ``name`` judge per-step impacts?"""
+    return bool(getattr(_PREDICATES.get(name), "per_step_impacts", False))
+
+
 def inside_site(scene: Scene, site: str, point: np.ndarray) -> bool:
     """Is ``point`` inside a box or cylinder site (the container's inner volume)?"""
     return point_in_site(scene.model, scene.data, scene.model.site(site).id, point)

@@ -16,7 +16,9 @@ success predicate judges objects at rest. At every trace sample the scene logs t
 (:meth:`~lfd_bench.sim.scene.Scene.sample`: peak heights, tilts, visits, arm-arm contact) and at
 the end of every hand segment that closes a hand, what it grasped
 (:meth:`~lfd_bench.sim.scene.Scene.record_grasp`), for predicates that judge what happened during
-the trial, not only where it ended. Divergence (NaN, MuJoCo's bad-acceleration warning) is
+the trial, not only where it ended. For a predicate that judges impacts
+(:func:`~lfd_bench.evaluation.success.per_step_impacts`) the contact forces on the objects are
+logged at every physics step (:meth:`~lfd_bench.sim.scene.Scene.track_impacts`). Divergence (NaN, MuJoCo's bad-acceleration warning) is
 raised as :class:`~lfd_bench.exceptions.PhysicsUnstableError`.
 """
 
@@ -28,6 +30,7 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 
+from lfd_bench.evaluation.success import wants_impacts
 from lfd_bench.exceptions import InvalidPlanError, PhysicsUnstableError
 from lfd_bench.planning.plan import ArmSegment, GuardedSegment, HandSegment, Plan, Segment
 from lfd_bench.sim.scene import Scene
@@ -76,6 +79,9 @@ class Executor:
         self.dt = scene.model.opt.timestep
         self._trace_every = max(1, int(round(1.0 / (TRACE_HZ * self.dt))))
         self._integral: IntegralAction | None = scene.integral_action()
+        self._impacts = wants_impacts(scene.task.success)
+        """Log contact forces on the objects every physics step (the task's predicate judges
+        impacts, :func:`~lfd_bench.evaluation.success.per_step_impacts`)."""
 
     def _check_range(self, segment: ArmSegment | GuardedSegment) -> None:
         """Refuse a segment whose joints leave a servo's range: MuJoCo would clamp the
@@ -120,6 +126,8 @@ class Executor:
             ctrl = ctrl + self._integral.shift(target, s.data.qpos[s.arm_qpos])
         s.data.ctrl[s.arm_act] = ctrl
         mujoco.mj_step(s.model, s.data)
+        if self._impacts:
+            s.track_impacts()
         trace.sim_steps += 1
         if trace.sim_steps % self._trace_every == 0:
             _check_stable(s)

@@ -361,9 +361,8 @@ class Scene:
         self.tcp_samples: list[np.ndarray] = []
         """Every arm's TCP pose at each trace sample: (n_arms, 7) rows of position and w-x-y-z
         quaternion, for predicates that measure how well a Cartesian plan was followed."""
-        self.object_peak_force: dict[str, float] = {n: 0.0 for n in self.rigid_names}
-        """Each object's largest contact normal force (N) at any trace sample, from anything but
-        the robot's hands (an impact on crockery: set down too hard, knocked, dropped)."""
+        self._peak_force = np.zeros(len(self.rigid_names))
+        """Per-step peaks (:meth:`track_impacts`), by :attr:`rigid_names` index."""
         self.object_touched: dict[str, set[str]] = {n: set() for n in self.rigid_names}
         """Names of the bodies each object touched at any trace sample (the floor's is
         ``world``; another object's its name), hands left out."""
@@ -396,12 +395,34 @@ class Scene:
             self.arm_contacts += 1
         self._log_contacts()
 
+    def track_impacts(self) -> None:
+        """Raise each object's :attr:`object_peak_force` to this physics step's summed contact
+        normal force on it from anything but the hands. The executor calls it every step: an impact
+        lasts a few milliseconds, far less than a trace sample's 40 ms. Vectorised (tens of
+        microseconds a step); with pyramidal cones (whose rows are not the normal force) only
+        the trace samples count."""
+        d = self.data
+        n = d.ncon
+        if not n or not self.rigid_names or self.model.opt.cone != mujoco.mjtCone.mjCONE_ELLIPTIC:
+            return
+        geom = d.contact.geom[:n]
+        obj = self.geom_object[geom]
+        hand = self.hand_body[self.model.geom_bodyid[geom]]
+        addr = d.contact.efc_address[:n]
+        total = np.zeros(len(self.rigid_names))
+        for mine, other in ((0, 1), (1, 0)):
+            rows = (obj[:, mine] >= 0) & ~hand[:, other] & (addr >= 0)
+            if rows.any():  # an elliptic contact's first constraint row is its normal force
+                np.add.at(total, obj[rows, mine], d.efc_force[addr[rows]])
+        np.maximum(self._peak_force, total, out=self._peak_force)
+
     def _log_contacts(self) -> None:
         """Peak contact forces on the objects and what touched what, at one trace sample."""
         m, d = self.model, self.data
         if not d.ncon:
             return
         force = np.zeros(6)
+        total = np.zeros(len(self.rigid_names))
         for i in range(d.ncon):
             g1, g2 = int(d.contact.geom[i][0]), int(d.contact.geom[i][1])
             b1, b2 = int(m.geom_bodyid[g1]), int(m.geom_bodyid[g2])
@@ -414,17 +435,31 @@ class Scene:
                 if obj < 0 or self.hand_body[other_body]:
                     continue
                 mujoco.mj_contactForce(m, d, i, force)
+                total[obj] += float(force[0])
                 name = self.rigid_names[obj]
-                self.object_peak_force[name] = max(self.object_peak_force[name], float(force[0]))
                 oo = int(self.geom_object[other_geom])
                 self.object_touched[name].add(
                     self.rigid_names[oo] if oo >= 0 else self._root_name(other_body)
                 )
+        np.maximum(self._peak_force, total, out=self._peak_force)
 
     def _root_name(self, body: int) -> str:
         """A body's name for the logs: an object's name, else the body's own (``world`` for
         the floor and static geoms of the scene file's worldbody)."""
         return self.model.body(body).name or "world"
+
+    @property
+    def object_peak_force(self) -> dict[str, float]:
+        """Each object's largest summed contact normal force (N) this trial from anything but
+        the robot's hands, at any physics step the executor ran (:meth:`track_impacts`); at rest
+        it is the object's weight (plus what stands on it), an impact raises it (set down too
+        hard, knocked, dropped)."""
+        return {n: float(f) for n, f in zip(self.rigid_names, self._peak_force, strict=True)}
+
+    def note_peak_force(self, name: str, force: float) -> None:
+        """Raise an object's logged peak contact force (for scripted traces and samples)."""
+        i = self.rigid_names.index(name)
+        self._peak_force[i] = max(self._peak_force[i], float(force))
 
     def touched_objects(self, arm: int) -> tuple[str, ...]:
         """Objects whose geoms an arm's hand geoms touch now (from the current contacts)."""
