@@ -9,21 +9,30 @@ BEHAVIOR's ``ontop``/``nextto``), and every clause has its own failure reason:
 (:func:`lfd_bench.suites.household.room.place_setting` for this trial's table pose), the cup
 within ``cup_on_saucer`` (m) of the saucer's centre and touching it, every item upright
 (``max_tilt_deg``) and let go of, nothing dropped (no item ever touched the floor), nothing
-"broken" (no contact normal force on an item above ``max_impact_n`` from anything but the
-robot's hand, at any trace sample), and the robot never touched the furniture or walls.
+"broken" (no item's summed contact normal force from anything but the robot's hand above
+``max_impact_g`` times its weight, at any physics step), nothing let fall (sinking faster than ``max_fall_speed``
+between trace samples: released above its support, or knocked off it), and the robot never
+touched the furniture or walls.
 
 ``groceries_unpacked``: every grocery on the shelf (inside its area, resting at its height),
-upright, let go of, never on the floor, the robot clear of the furniture.
+upright, let go of, never on the floor or let fall, the robot clear of the furniture.
 
 The trial's logs come from :meth:`lfd_bench.sim.scene.Scene.sample` (25 Hz): ``object_touched``,
-``object_peak_force``, ``robot_touched``, ``tilt_samples``.
+``robot_touched``, ``object_samples``; ``object_peak_force`` from every physics step
+(:meth:`~lfd_bench.sim.scene.Scene.track_impacts`, which ``table_laid`` asks the executor for).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from lfd_bench.evaluation.success import Outcome, hands_released, predicate, tilt_deg
+from lfd_bench.evaluation.success import (
+    Outcome,
+    hands_released,
+    per_step_impacts,
+    predicate,
+    tilt_deg,
+)
 from lfd_bench.sim.scene import Scene
 from lfd_bench.suites.household import room
 
@@ -43,17 +52,38 @@ def _table_pose(scene: Scene):  # noqa: ANN202 - a Pose
     return Pose(scene.data.xpos[bid].copy(), scene.data.xquat[bid].copy())
 
 
-def _common_why(scene: Scene, items: list[str], max_tilt_deg: float,
-                max_impact_n: float | None) -> str | None:  # fmt: skip
-    """The clauses both predicates share, in order: dropped, broken, upright, let go of, the
-    robot clear of the furniture."""
+def fastest_fall(scene: Scene, item: str) -> float:
+    """Fastest sinking (m/s, positive down) of an item between two trace samples."""
+    t = np.asarray(scene.sample_times, dtype=float)
+    z = np.array([p[2] for p in scene.object_samples.get(item, [])], dtype=float)
+    if len(z) < 2:
+        return 0.0
+    v = np.diff(z) / np.maximum(np.diff(t), 1e-9)
+    return float(max(0.0, -v.min()))
+
+
+def impact_g(scene: Scene, item: str) -> float:
+    """An item's peak summed contact force from anything but the hands, in units of its weight
+    (1 at rest on its own, more for an impact)."""
+    m = scene.model
+    weight = float(m.body_subtreemass[scene.objects[item].body]) * float(-m.opt.gravity[2])
+    return scene.object_peak_force.get(item, 0.0) / weight
+
+
+def _common_why(scene: Scene, items: list[str], max_tilt_deg: float, max_fall_speed: float,
+                max_impact_g: float | None) -> str | None:  # fmt: skip
+    """The clauses both predicates share, in order: dropped (on the floor, or let fall), broken,
+    upright, let go of, the robot clear of the furniture."""
     for item in items:
         if FLOOR in scene.object_touched.get(item, set()):
             return f"{item} dropped on the floor"
-    if max_impact_n is not None:
+        if (fall := fastest_fall(scene, item)) > max_fall_speed:
+            return f"{item} dropped (fell at {fall:.2f} m/s)"
+    if max_impact_g is not None:
         for item in items:
-            if scene.object_peak_force.get(item, 0.0) > max_impact_n:
-                return f"{item} hit with {scene.object_peak_force[item]:.0f} N (broken)"
+            if (g := impact_g(scene, item)) > max_impact_g:
+                force = scene.object_peak_force[item]
+                return f"{item} hit with {force:.0f} N, {g:.1f} times its weight (broken)"
     for item in items:
         if tilt_deg(scene, item) > max_tilt_deg:
             return f"{item} not upright ({tilt_deg(scene, item):.0f} deg)"
@@ -66,6 +96,7 @@ def _common_why(scene: Scene, items: list[str], max_tilt_deg: float,
 
 
 @predicate
+@per_step_impacts
 def table_laid(
     scene: Scene,
     plate: str,
@@ -75,7 +106,8 @@ def table_laid(
     max_offset: float,
     cup_on_saucer: float,
     max_tilt_deg: float,
-    max_impact_n: float,
+    max_fall_speed: float,
+    max_impact_g: float,
 ) -> Outcome:
     """The place setting laid (see the module docstring for the clauses and their order)."""
     items = [plate, saucer, cup, glass]
@@ -92,7 +124,8 @@ def table_laid(
         np.mean([metrics[f"{r}_error_m"] for r in roles if r != "cup"])
     )
     metrics["peak_impact_n"] = max(scene.object_peak_force.get(i, 0.0) for i in items)
-    why = _common_why(scene, items, max_tilt_deg, max_impact_n)
+    metrics["peak_impact_g"] = max(impact_g(scene, i) for i in items)
+    why = _common_why(scene, items, max_tilt_deg, max_fall_speed, max_impact_g)
     if why is not None:
         return False, why, metrics
     for role in ("plate", "saucer", "glass"):
@@ -108,6 +141,7 @@ def groceries_unpacked(
     scene: Scene,
     items: list[str],
     max_tilt_deg: float,
+    max_fall_speed: float,
     height_tolerance: float,
 ) -> Outcome:
     """Every grocery on the cupboard shelf, upright, let go of, nothing dropped, the robot clear
@@ -119,7 +153,7 @@ def groceries_unpacked(
         if room.SHELF.contains(pos[:2]) and abs(pos[2] - room.SHELF_TOP) <= height_tolerance:
             on_shelf += 1
     metrics["on_shelf"] = float(on_shelf)
-    why = _common_why(scene, list(items), max_tilt_deg, None)
+    why = _common_why(scene, list(items), max_tilt_deg, max_fall_speed, None)
     if why is not None:
         return False, why, metrics
     for item in items:
