@@ -20,9 +20,14 @@ SUITE = Suite(
     title="Household macro operators from a data glove (Ehrenmann et al. 2002)",
     learners=("macro-ops", "hand-replay"),
     paper_seed=20020925,
+    # The paper reports none of these (§6 is one run "proving the feasibility"): ours only.
     columns=(
+        # table_laid: mean distance of plate, saucer and glass from their places.
         MetricColumn("placement_error_mm", "Place err", None, ".1f", "mm"),
-        MetricColumn("peak_impact_n", "Impact", None, ".1f", "N"),
+        # table_laid: the hardest contact on an item, in its weights.
+        MetricColumn("peak_impact_g", "Impact", None, ".1f", "g"),
+        # macro-ops plan: metres the platform drove (plan info ``drive_m``).
+        MetricColumn("plan/drive_m", "Drive", None, ".1f", "m"),
         MetricColumn("execution_time_s", "Execution", None, ".1f", "s"),
     ),
     modules=(
