@@ -264,9 +264,10 @@ def _release_instant(
 ) -> int | None:
     """Where the opening motion that lets go starts, or None without one: of the opening
     motions (speed peaks while the flexion rate is negative) from :data:`CONTACT_LAG_S` before
-    the force has gone to :data:`SEARCH_AFTER_S` after, the one across which the summed force
-    falls most (a fingertip brushing the object as the hand withdraws makes a second, small
-    one)."""
+    the force has gone to :data:`SEARCH_AFTER_S` after, the first after which the contact has
+    ended (a fingertip brushing the object as the hand withdraws makes a later one; the grip's
+    loosening after a triggered grip response on landing, Johansson and Westling 1988, an
+    earlier one that leaves the grip on), else the one across which the force falls most."""
     lo = max(grasp + 1, int(np.searchsorted(t, t[off] - CONTACT_LAG_S)))
     hi = int(np.searchsorted(t, t[off] + SEARCH_AFTER_S))
     if hi <= lo + 2:
@@ -275,13 +276,20 @@ def _release_instant(
     sep = int(round(PEAK_SEPARATION_S * (len(t) - 1) / (t[-1] - t[0])))
     peaks = [lo + int(i) for i in _local_maxima(opening, sep) if opening[i] >= peak_min]
     step = int(round(MERGE_S * (len(t) - 1) / (t[-1] - t[0])))
-    best, drop_best = None, -np.inf
+    off_n = force_floor(f) + FORCE_OFF_N
+    best, drop_best, ended = None, -np.inf, False
     for peak in peaks:
         start = _rest_before(s, t, peak, floor)
         if start is None or start <= grasp:
             continue
-        drop = f[max(0, start - step)] - f[min(len(f) - 1, peak + 2 * step)]
-        if drop > drop_best:
+        after = float(f[peak : peak + 2 * step + 1].min())  # where the opening got the force
+        drop = f[max(0, start - step)] - after
+        if after < off_n:  # the contact ends with this one: the first such is the release
+            if not ended or start < (best or 0):
+                best, ended = start, True
+            if ended:
+                break
+        elif not ended and drop > drop_best:
             best, drop_best = start, drop
     return best
 
@@ -308,7 +316,7 @@ def segment(pre: Preprocessed) -> list[GraspInterval]:
         g = _grasp_instant(s, c, fsum, t, on, off, peak_min, floor)
         if g is None:
             continue  # no closing motion, or a contact over before the hand closed: no grasp
-        r = _release_instant(s, c, fsum, t, g, off, peak_min, floor)
+        r = _release_instant(s, c, pre.forces.sum(axis=1), t, g, off, peak_min, floor)
         refined_r = r is not None
         r_i = r if r is not None else off
         out.append(
