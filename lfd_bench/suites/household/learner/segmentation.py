@@ -68,11 +68,12 @@ CONTACT_CUTOFF_HZ = 5.0
 over 0.1-0.2 s, so 5 Hz keeps its onset while it takes most of the five pads' summed noise."""
 LOW_FRACTION = 0.1
 """A closing or opening motion has come to rest (or not yet started) where the flexion speed is
-below a tenth of its peak: the start of the velocity minimum; its lowest sample itself lies on
-the noise floor and is noise."""
-MINIMUM_FRACTION = 0.3
-"""Where the speed never falls that low, the first local minimum (the acceleration's - to +
-zero crossing) below this fraction of the peak is taken (a wiggle on the flank is none)."""
+below a tenth of its peak: the start of the velocity minimum (its lowest sample lies on the
+noise floor and is noise)."""
+MINIMUM_FRACTION = 0.2
+"""... or at a velocity minimum (the acceleration's - to + zero crossing) below a fifth of the
+peak, where one motion runs into the next without coming to rest (a wiggle on the flank, above
+it, is none)."""
 TOL_S = 0.15
 """Tolerance for a found grasp or release instant to count as correct: 15 samples at the force
 rate, about the time the fingers take to build up grip after touching (our choice)."""
@@ -181,14 +182,16 @@ def _level(s: np.ndarray, peak: int, floor: float) -> float:
 
 
 def _rest_after(s: np.ndarray, t: np.ndarray, peak: int, floor: float) -> int | None:
-    """Where the motion peaking at ``peak`` comes to rest (the start of its velocity minimum)."""
+    """Where the motion peaking at ``peak`` comes to rest: the first velocity minimum after it
+    (a local minimum below :data:`MINIMUM_FRACTION` of the peak) or where the speed has died
+    down to :data:`LOW_FRACTION` of it, whichever comes first."""
     end = min(len(s) - 1, int(np.searchsorted(t, t[peak] + CONTACT_LAG_S)))
-    low = np.nonzero(s[peak : end + 1] <= _level(s, peak, floor))[0]
-    if len(low):
-        return peak + int(low[0])
-    minima = _local_minima(s[peak : end + 1]) + peak  # no rest: the slowest point then
-    minima = minima[s[minima] < MINIMUM_FRACTION * s[peak]]
-    return int(minima[0]) if len(minima) else None
+    seg = s[peak : end + 1]
+    low = np.nonzero(seg <= _level(s, peak, floor))[0]
+    minima = _local_minima(seg)
+    minima = minima[seg[minima] < MINIMUM_FRACTION * s[peak]]
+    found = [int(x[0]) for x in (low, minima) if len(x)]
+    return peak + min(found) if found else None
 
 
 def _grasp_instant(
@@ -242,14 +245,15 @@ def _local_maxima(x: np.ndarray, sep: int) -> np.ndarray:
 
 
 def _rest_before(s: np.ndarray, t: np.ndarray, peak: int, floor: float) -> int | None:
-    """Where the motion peaking at ``peak`` started (the end of the velocity minimum before)."""
+    """Where the motion peaking at ``peak`` started: the last velocity minimum before it or the
+    last sample still below :data:`LOW_FRACTION` of it, whichever is later."""
     start = max(0, int(np.searchsorted(t, t[peak] - CONTACT_LAG_S)))
-    low = np.nonzero(s[start : peak + 1] <= _level(s, peak, floor))[0]
-    if len(low):
-        return start + int(low[-1])
-    minima = _local_minima(s[start : peak + 1]) + start
-    minima = minima[s[minima] < MINIMUM_FRACTION * s[peak]]
-    return int(minima[-1]) if len(minima) else None
+    seg = s[start : peak + 1]
+    low = np.nonzero(seg <= _level(s, peak, floor))[0]
+    minima = _local_minima(seg)
+    minima = minima[seg[minima] < MINIMUM_FRACTION * s[peak]]
+    found = [int(x[-1]) for x in (low, minima) if len(x)]
+    return start + max(found) if found else None
 
 
 def _release_instant(
