@@ -18,8 +18,9 @@ the end of every hand segment that closes a hand, what it grasped
 (:meth:`~lfd_bench.sim.scene.Scene.record_grasp`), for predicates that judge what happened during
 the trial, not only where it ended. For a predicate that judges impacts
 (:func:`~lfd_bench.evaluation.success.per_step_impacts`) the contact forces on the objects are
-logged at every physics step (:meth:`~lfd_bench.sim.scene.Scene.track_impacts`). Divergence (NaN, MuJoCo's bad-acceleration warning) is
-raised as :class:`~lfd_bench.exceptions.PhysicsUnstableError`.
+logged at every physics step (:meth:`~lfd_bench.sim.scene.Scene.track_impacts`). Divergence
+(NaN, MuJoCo's bad-acceleration warning) is raised as
+:class:`~lfd_bench.exceptions.PhysicsUnstableError`.
 """
 
 from __future__ import annotations

@@ -249,7 +249,8 @@ class Scene:
         # The robot's bodies (platform, arm, head, hands) and its hands' alone, for the
         # contact log (robot-furniture collisions; impacts on objects from anything else).
         self.robot_body = np.zeros(m.nbody, dtype=bool)
-        self.robot_body[np.flatnonzero(subtree_mask(m, prefixed_root(m, robot.prefix + "/")))] = True
+        robot_root = prefixed_root(m, robot.prefix + "/")
+        self.robot_body[np.flatnonzero(subtree_mask(m, robot_root))] = True
         self.hand_body = np.zeros(m.nbody, dtype=bool)
         self.hand_body[self.gripper_bodies] = True
         self.geom_object = np.full(m.ngeom, -1, dtype=int)
