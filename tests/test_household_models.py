@@ -154,7 +154,8 @@ def test_laser_reads_the_room(seed: int) -> None:
     ranges = laser_ranges(scene)
     x, y, yaw = scene.arm_q()[:3]
     c, s = np.cos(yaw), np.sin(yaw)
-    origin = np.array([x + c * LASER_POS[0] - s * LASER_POS[1], y + s * LASER_POS[0] + c * LASER_POS[1]])
+    lx, ly = LASER_POS[0], LASER_POS[1]
+    origin = np.array([x + c * lx - s * ly, y + s * lx + c * ly])
     boxes = room.laser_boxes(room.table_pose(placement[fixture_key("table")]), LASER_POS[2])
     expected = np.array([
         min(_ray_box(origin, np.array([np.cos(yaw + a), np.sin(yaw + a)]), b) for b in boxes)
@@ -346,3 +347,71 @@ def test_a_cup_turned_with_its_handle_under_a_finger_is_refused_by_the_open_hand
     turned = Pose(obj.pos, yaw_quat(np.pi / 2))
     rig.start(object_grasp_pose("hh_cup", obj), f"{spec.grasp}_pre", turned)
     assert rig.hand_contacts() != set()
+
+
+# -- the arm: reach over the room's surfaces, a 1 kg load held ----------------------------------
+
+
+@cache
+def _arm_ik():
+    """IK of the pinch site over the arm's seven joints, the base fixed at the origin (the
+    robot alone, composed as the scene composes it)."""
+    from lfd_bench.planning.ik import SiteIK
+    from lfd_bench.sim.scene import attach_robot
+
+    root = mjcf.RootElement(model="albert_alone")
+    root.compiler.angle = "radian"
+    attach_robot(root, ALBERT)
+    m = mujoco.MjModel.from_xml_string(root.to_xml_string(), assets=root.get_assets())
+    joints = [f"{ALBERT.prefix}/{j}" for j in ALBERT.arms[0].joints]
+    return m, SiteIK(m, ALBERT.tcp_site("arm"), joints, freeze_others=False, max_iters=300)
+
+
+PINCH_IN_HAND = Pose(np.array([0.0, 0.0, 0.19]), np.array([1.0, 0.0, 0.0, 0.0]))
+REACH_CASES = {
+    # (asset, object base (x, y, z) in the base frame): the base's front rim is at x = 0.30.
+    "glass on the counter, near": ("hh_glass", (0.50, 0.0, room.COUNTER_TOP)),
+    "glass on the counter, far": ("hh_glass", (0.65, 0.0, room.COUNTER_TOP)),
+    "cup on the table, to the side": ("hh_cup", (0.55, -0.2, room.TABLE_TOP)),
+    "jar onto the shelf": ("hh_jar", (0.55, 0.0, room.SHELF_TOP)),
+    "plate rim on the table": ("hh_plate", (0.70, 0.0, room.TABLE_TOP)),
+}
+
+
+@pytest.mark.parametrize("case", list(REACH_CASES))
+def test_the_arm_reaches_the_rooms_surfaces(case: str) -> None:
+    asset, base = REACH_CASES[case]
+    m, ik = _arm_ik()
+    flange = object_grasp_pose(asset, Pose(np.array(base), yaw_quat(0.0)))
+    q = ik.solve(flange @ PINCH_IN_HAND, np.asarray(ALBERT.home[3:]))
+    low, high = m.jnt_range[[m.joint(f"albert/{j}").id for j in ALBERT.arms[0].joints]].T
+    assert np.all(q >= low - 1e-6) and np.all(q <= high + 1e-6)
+    # The arm clears its own platform and column there.
+    d = mujoco.MjData(m)
+    d.qpos[:] = ik.full(q)
+    mujoco.mj_forward(m, d)
+    assert d.ncon == 0, [(m.geom(c.geom1).name, m.geom(c.geom2).name) for c in d.contact[: d.ncon]]
+
+
+def test_a_one_kilogram_load_is_held_steady() -> None:
+    """1 kg hanging from the hand (9.81 N at the palm) at a reach over the counter: the arm
+    sags a few millimetres and holds still."""
+    scene, _ = _scene(seed=0)
+    m, d = scene.model, scene.data
+    _, ik = _arm_ik()
+    reach = Pose(np.array([0.6, 0.0, room.COUNTER_TOP]), yaw_quat(0.0))
+    flange = object_grasp_pose("hh_glass", reach)
+    q = ik.solve(flange @ PINCH_IN_HAND, np.asarray(ALBERT.home[3:]))
+    base = scene.arm_q()[:3]
+    scene.set_arm(np.concatenate([base, q]))
+    mujoco.mj_forward(m, d)
+    tcp0 = scene.tcp_pose().pos.copy()
+    hand = m.body("albert/hand/hand").id
+    d.xfrc_applied[hand, 2] = -9.81
+    for _ in range(int(round(1.5 / m.opt.timestep))):
+        mujoco.mj_step(m, d)
+    sag = np.linalg.norm(scene.tcp_pose().pos - tcp0)
+    d.xfrc_applied[hand] = 0.0
+    speed = np.linalg.norm(d.qvel[scene.arm_dof])
+    assert sag < 0.006, f"sagged {sag * 1000:.1f} mm"
+    assert speed < 1e-2

@@ -10,8 +10,9 @@ BEHAVIOR's ``ontop``/``nextto``), and every clause has its own failure reason:
 within ``cup_on_saucer`` (m) of the saucer's centre and touching it, every item upright
 (``max_tilt_deg``) and let go of, nothing dropped (no item ever touched the floor), nothing
 "broken" (no item's summed contact normal force from anything but the robot's hand above
-``max_impact_g`` times its weight, at any physics step), nothing let fall (sinking faster than ``max_fall_speed``
-between trace samples: released above its support, or knocked off it), and the robot never
+``max_impact_g`` times its weight, at any physics step), nothing let fall (sinking faster than
+``max_fall_speed`` between trace samples: released above its support, or knocked off it), and
+the robot never
 touched the furniture or walls.
 
 ``groceries_unpacked``: every grocery on the shelf (inside its area, resting at its height),
@@ -130,8 +131,10 @@ def table_laid(
         return False, why, metrics
     for role in ("plate", "saucer", "glass"):
         if metrics[f"{role}_error_m"] > max_offset:
-            return False, f"{roles[role]} {metrics[f'{role}_error_m'] * 100:.1f} cm from its place", metrics
-    if metrics["cup_saucer_offset_m"] > cup_on_saucer or saucer not in scene.object_touched.get(cup, set()):
+            off = metrics[f"{role}_error_m"] * 100
+            return False, f"{roles[role]} {off:.1f} cm from its place", metrics
+    touching = saucer in scene.object_touched.get(cup, set())
+    if metrics["cup_saucer_offset_m"] > cup_on_saucer or not touching:
         return False, f"{cup} not on the {saucer}", metrics
     return True, None, metrics
 

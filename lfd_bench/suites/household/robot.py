@@ -169,7 +169,8 @@ def rim_grasp_pose(
 
 @dataclass(frozen=True)
 class ObjectGrasp:
-    """How the robot holds one of the suite's objects (checked by tests/test_household_models.py)."""
+    """How the robot holds one of the suite's objects (tests/test_household_models.py checks
+    each)."""
 
     grasp: str
     """Robot grasp type (:data:`GRASP_TYPES`)."""

@@ -101,7 +101,8 @@ CHAIRS = (
     Box("chair_e", (0.925, 0.0), (0.225, 0.225), top=0.92),
     Box("chair_w", (-0.925, 0.0), (0.225, 0.225), top=0.92),
 )
-"""Chairs at the table's short ends (table frame), backs 0.92 m high: obstacles that move with it."""
+"""Chairs at the table's short ends (table frame), backs 0.92 m high: obstacles that move with
+it."""
 
 SHELF_TOP = 0.95
 """The cupboard's open shelf (m): its board's top face."""
