@@ -109,6 +109,24 @@ def test_table_and_base_move_per_trial() -> None:
     np.testing.assert_allclose(base_b[:2], placement_b[BASE_KEY].pos[:2], atol=1e-3)
 
 
+@pytest.mark.parametrize("task_id", ["household/lay-table-v1", "household/unpack-groceries-v1"])
+def test_every_start_is_clear_of_the_furniture(task_id: str) -> None:
+    """20 trial starts: the robot (its platform 5 cm clear of every footprint) touches nothing,
+    the moved table keeps its chairs inside the room."""
+    scene = scene_for(task_id)
+    for seed in range(20):
+        rng = np.random.default_rng(seed)
+        scene.reset(sample_placement(scene.task, rng), rng)
+        scene.sample()
+        assert scene.robot_touched == set(), (seed, scene.robot_touched)
+        x, y, _ = scene.arm_q()[:3]
+        table = scene.fixture_pose("table") if scene.fixture_bodies else room.table_pose()
+        near = [b.name for b in room.obstacles(table) if b.contains(np.array([x, y]), 0.35)]
+        assert near == [], (seed, near)
+        for box in room.table_boxes(table):
+            assert np.all(np.abs(box.corners()) < np.asarray(room.ROOM_HALF)), (seed, box.name)
+
+
 def test_room_data_matches_the_scene_file() -> None:
     scene, _ = _scene()
     m = scene.model

@@ -29,8 +29,9 @@
   +-170/+-120/+-170/+-120/+-170/+-120/+-170 deg and torques 176/176/100/100/100/38/38 N m (LWR).
   Mass 35 kg (the paper's Amtec arm), split 4 (base module) / 6 / 6 / 5 / 5 / 4 / 3.5 / 1.5 kg.
   The arm stands on a pedestal at the platform's front (x = 0.10 m), its base 0.50 m above the
-  floor: the shoulder is at 0.81 m, and the hand reaches a 0.9 m counter or a 0.75 m table top
-  0.3-0.7 m in front of the platform pointing down.
+  floor: the shoulder is at 0.81 m, and the hand reaches down onto a 0.9 m counter, a 0.75 m
+  table or a 0.95 m shelf 0.5-0.7 m from the platform's centre (0.2-0.4 m past its rim;
+  tests/test_household_models.py).
   Servos: position servos per joint (Amtec PowerCube modules run their own position loop). kp
   3000/3000/2000/2000/1000/500/500 N m/rad: a 1 kg object held 0.8 m out (7.8 N m on the shoulder)
   sags 7.8 / 3000 = 2.6 mrad, 2 mm at the hand; kv about critical at the home inertia (incl.
