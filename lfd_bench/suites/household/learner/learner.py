@@ -398,10 +398,11 @@ REACH_MARGIN_M = 0.02
 
 
 @cache
-def arm_geometry(robot_name: str) -> tuple[np.ndarray, float, float]:
+def arm_geometry(robot_name: str) -> tuple[np.ndarray, float, float, float]:
     """For the reach test: the shoulder (the second arm joint's body, base frame), how far the
     wrist centre (the sixth joint's body) sits behind the TCP along the tool axis, and the
-    shoulder-to-wrist length of the stretched arm (a 7-DoF arm of the LWR's S-R-S kind)."""
+    shoulder-to-wrist distance of the stretched arm and of the arm folded as far as its elbow
+    (the fourth joint) allows (a 7-DoF arm of the LWR's S-R-S kind)."""
     planner = _arm_planner(robot_name)
     robot = planner_robot(robot_name)
     m = planner.model
@@ -409,9 +410,13 @@ def arm_geometry(robot_name: str) -> tuple[np.ndarray, float, float]:
     mujoco.mj_kinematics(m, data)  # qpos0: the arm stretched straight up
     joints = robot.arms[0].joints
     body = [m.joint(f"{robot.prefix}/{j}").bodyid[0] for j in joints]
-    shoulder, wrist = data.xpos[body[1]].copy(), data.xpos[body[min(5, len(body) - 1)]].copy()
+    shoulder, elbow = data.xpos[body[1]].copy(), data.xpos[body[3]].copy()
+    wrist = data.xpos[body[min(5, len(body) - 1)]].copy()
     tcp = data.site_xpos[m.site(robot.tcp_site(robot.arms[0].name)).id]
-    return shoulder, float(np.linalg.norm(tcp - wrist)), float(np.linalg.norm(wrist - shoulder))
+    upper, fore = float(np.linalg.norm(elbow - shoulder)), float(np.linalg.norm(wrist - elbow))
+    bend = float(np.max(np.abs(m.jnt_range[m.joint(f"{robot.prefix}/{joints[3]}").id])))
+    folded = float(np.sqrt(upper**2 + fore**2 - 2 * upper * fore * np.cos(np.pi - bend)))
+    return shoulder, float(np.linalg.norm(tcp - wrist)), upper + fore, folded
 
 
 SEED_TCP = (0.6, 0.0, 1.0)
@@ -608,15 +613,16 @@ class TrialPlanner:
         return best
 
     def _within_reach(self, base: np.ndarray, poses: Sequence[Pose]) -> bool:
-        """A cheap test before any IK: every hand pose's wrist centre within the
-        shoulder-to-wrist length of the shoulder (:func:`arm_geometry`)."""
-        shoulder, wrist_back, length = arm_geometry(self.robot.name)
+        """A cheap test before any IK: every hand pose's wrist centre between the folded and
+        the stretched arm's shoulder-to-wrist distance from the shoulder (:func:`arm_geometry`)."""
+        shoulder, wrist_back, length, folded = arm_geometry(self.robot.name)
         c, s = np.cos(base[2]), np.sin(base[2])
         at = np.array([base[0] + c * shoulder[0] - s * shoulder[1],
                        base[1] + s * shoulder[0] + c * shoulder[1], shoulder[2]])  # fmt: skip
         for pose in poses:
             wrist = np.asarray(pose.pos) - pose.rotation[:, 2] * wrist_back
-            if np.linalg.norm(wrist - at) > length - REACH_MARGIN_M:
+            d = float(np.linalg.norm(wrist - at))
+            if d > length - REACH_MARGIN_M or d < folded + REACH_MARGIN_M:
                 return False
         return True
 
@@ -644,7 +650,10 @@ class TrialPlanner:
                  max_tries: int = 40) -> tuple[np.ndarray, list[np.ndarray]]:  # fmt: skip
         """A base pose beside ``support`` from which the arm reaches every hand pose."""
         sweet = self._sweet_spot()
-        targets = np.array([p.pos[:2] for p in poses])
+        _, wrist_back, _, _ = arm_geometry(self.robot.name)
+        # The wrists, not the TCPs, say where the base must stand: a hand held level puts its
+        # TCP a hand's length ahead of the wrist, one pointing down right under it.
+        targets = np.array([(p.pos - p.rotation[:, 2] * wrist_back)[:2] for p in poses])
         space = self.space(self.platform)
         self._why: Counter[str] = Counter()
         try:
@@ -662,16 +671,10 @@ class TrialPlanner:
         return pose, qs  # type: ignore[return-value]
 
     def _sweet_spot(self) -> np.ndarray:
-        """Where (base frame, xy) the arm reaches most comfortably: ahead of its shoulder by
-        half its length (the first arm joint's body, at the tucked configuration)."""
-        m = self.planner.model
-        data = mujoco.MjData(m)
-        data.qpos[:] = m.qpos0
-        data.qpos[_arm_qadr(m, self.robot)] = self.tuck
-        mujoco.mj_kinematics(m, data)
-        arm = self.robot.arms[0]
-        shoulder = data.xpos[m.joint(f"{self.robot.prefix}/{arm.joints[0]}").bodyid[0]]
-        return np.array([shoulder[0] + 0.55, shoulder[1]])
+        """Where (base frame, xy) the wrist is most comfortable: ahead of the shoulder by the
+        middle of the arm's folded and stretched shoulder-to-wrist distances."""
+        shoulder, _, length, folded = arm_geometry(self.robot.name)
+        return np.array([shoulder[0] + 0.5 * (length + folded), shoulder[1]])
 
     def space(self, radius: float) -> FreeSpace:
         return FreeSpace(self.room.obstacles, radius)
@@ -693,7 +696,9 @@ class TrialPlanner:
             qpos[self.base_qadr] = self.belief
             checker = _checker(self.model, tuple(int(a) for a in self.arm_qadr), ARM_CLEARANCE_M)
             checker.set_reference(qpos)
-            if not checker.segment_free(start, goal, 0.05):
+            if not checker.is_free(start):  # the hand leaving what it just let go of
+                self.info["unchecked_moves"] = self.info.get("unchecked_moves", 0.0) + 1.0
+            elif not checker.segment_free(start, goal, 0.05):
                 lo, hi = checker.joint_limits()
                 path = rrt_connect(checker, start, goal, lo, hi, self.rng, max_iters=800)
         t, q = retime(path, JOINT_MOVE_SPEED * self.robot.max_joint_velocity, 0.02,
@@ -767,6 +772,8 @@ HAND_TURNS = {"tripod": 3, "circular": 3}
 """Closing postures of the Barrett-like hand that look the same turned about the approach axis:
 with the spread at 60 deg its three fingers stand 120 deg apart (robot.py's ``SPREAD_TRIPOD``),
 so a third of a turn is the same grasp."""
+GRASP_RAISES_M = (0.0, 0.02)
+"""Heights (m, along the object's z) the mapped grasp is tried at, the demonstrated first."""
 OBJECT_TURNS = 8
 """Headings tried about a round object's axis (``yaw_symmetry = 0``): every 45 deg."""
 
@@ -783,20 +790,24 @@ def _turns(n: int) -> list[float]:
     return out
 
 
-def grasp_variants(action: PickPlace, yaw_symmetry: int, max_variants: int = 6) -> list[Pose]:
+def grasp_variants(action: PickPlace, yaw_symmetry: int) -> list[Pose]:
     """The mapped grasp and the grasps that are the same to the object and the hand: turned
     about a symmetric object's axis, and about the approach axis of a symmetric closing
-    posture, the demonstrated one first. Our addition (the paper maps one grasp): the robot
-    stands where it can, not where the person stood, and a round cup is the same cup turned."""
+    posture, the demonstrated one first, then all of them raised a little
+    (:data:`GRASP_RAISES_M`). Our addition (the paper maps one grasp): the robot stands where it
+    can, not where the person stood, a round cup is the same cup turned, and the robot's palm is
+    thicker than the person's, so a hand held level at the person's height can hit the
+    counter."""
     object_turns = _turns(OBJECT_TURNS if yaw_symmetry == 0 else max(1, yaw_symmetry))
     hand_turns = _turns(HAND_TURNS.get(action.posture, 1))
     out = []
-    for yaw in object_turns:
-        for roll in hand_turns:
-            turn_obj = Pose(np.zeros(3), yaw_quat(yaw))
-            turn_hand = Pose(np.zeros(3), _about_z(roll))
-            out.append(turn_obj @ action.grasp_in_object @ turn_hand)
-    return out[:max_variants] if yaw_symmetry != 0 else out
+    for dz in GRASP_RAISES_M:
+        for yaw in object_turns:
+            for roll in hand_turns:
+                turn_obj = Pose(np.array([0.0, 0.0, dz]), yaw_quat(yaw))
+                turn_hand = Pose(np.zeros(3), _about_z(roll))
+                out.append(turn_obj @ action.grasp_in_object @ turn_hand)
+    return out
 
 
 def _about_z(angle: float) -> np.ndarray:
@@ -865,12 +876,13 @@ def place(tp: TrialPlanner, action: PickPlace, grasp_in_object: Pose, yaw_symmet
     demo_goal = frame @ action.place_in_support
     turns = _turns(OBJECT_TURNS) if yaw_symmetry == 0 else [0.0]
     failures = []
-    for yaw in turns:
+    options = [(yaw, follow) for follow in dict.fromkeys((follow_transfer, False)) for yaw in turns]
+    for yaw, follow in options:
         goal_obj = Pose(demo_goal.pos, (Pose(np.zeros(3), yaw_quat(yaw)) @ demo_goal).quat)
         hand = goal_obj @ grasp_in_object
         above = Pose(hand.pos + (0.0, 0.0, ABOVE_PLACE_M), hand.quat)
         release = backed_off(hand, RELEASE_BACK_M, RELEASE_UP_M)
-        waypoints = transfer_waypoints(action, frame, above, chunked) if follow_transfer else []
+        waypoints = transfer_waypoints(action, frame, above, chunked) if follow else []
         poses = [*(p for p, _ in waypoints), above, hand, release]
         try:
             base, qs = tp.base_for(support, poses, tp.q_arm, max_tries=BASE_TRIES)
@@ -879,6 +891,8 @@ def place(tp: TrialPlanner, action: PickPlace, grasp_in_object: Pose, yaw_symmet
             failures.append(str(exc))
     else:
         raise PlanningError(f"place {action.object}: {failures[0]}")
+    if follow_transfer and not follow:  # the demonstrated transfer is out of reach: straight in
+        tp.info["transfers_dropped"] = tp.info.get("transfers_dropped", 0.0) + 1.0
     tp.drive(f"drive to {support.name}", base)
     tp.joint_move("to transfer", qs[0], check=False)
     motion = tp.motion()
@@ -937,6 +951,8 @@ class MacroOpsSkill:
 
     tree: dict[str, Any]
     actions: list[PickPlace]
+    skipped: list[str] = field(default_factory=list)
+    """Actions of the demonstration left out of the program, and why (reported, not planned)."""
 
     def plan(self, estimates: dict[str, Pose], ctx: PlanningContext, rng: np.random.Generator
              ) -> Plan:  # fmt: skip
@@ -952,13 +968,15 @@ class MacroOpsSkill:
 
     def describe(self) -> str:
         lines = ["macro-operator program:"]
+        lines += [f"(left out: {why})" for why in self.skipped]
         for i, a in enumerate(self.actions, 1):
             lines.append(f"{i}. pick {a.object} ({a.grasp_type} -> {a.posture}), place on "
                          f"{a.target}")  # fmt: skip
         return "\n".join(lines)
 
     def to_dict(self) -> dict[str, Any]:
-        return {"tree": self.tree, "actions": [a.to_dict() for a in self.actions]}
+        return {"tree": self.tree, "actions": [a.to_dict() for a in self.actions],
+                "skipped": list(self.skipped)}  # fmt: skip
 
 
 def _upright(pose: Pose) -> Pose:
@@ -1041,26 +1059,29 @@ def _support_frame(name: str, table: Pose, placed: dict[str, Pose]) -> Pose | No
     return None if support is None else support.frame
 
 
-def actions_from(analysis: Any, task: TaskSpec) -> list[PickPlace]:
-    """One :class:`PickPlace` per analysed action with an object and a mapped grasp, in the
-    demonstration's (the tree's) order."""
+def actions_from(analysis: Any, task: TaskSpec, skipped: list[str] | None = None
+                 ) -> list[PickPlace]:  # fmt: skip
+    """One :class:`PickPlace` per analysed action with an object, a mapped grasp and a support
+    it was put on, in the demonstration's (the tree's) order; why the others were left out is
+    appended to ``skipped``."""
+    skipped = [] if skipped is None else skipped
     table = demo_table(task)
     pre = analysis.pre
     out: list[PickPlace] = []
     placed: dict[str, Pose] = {}
     for a in analysis.actions:
         if a.obj is None or a.mapped is None or a.mapped.hand_pose_object is None:
+            skipped.append(f"grasp at {a.interval.t_grasp:.2f} s: no object or no mapped grasp")
             continue
         if a.pose_after is None:
+            skipped.append(f"{a.obj}: not seen after its release")
             continue
         hand = Pose.from_array(np.asarray(a.mapped.hand_pose_object, dtype=float))
         tcp = hand @ tcp_in_palm(task.robot) if a.mapped.power else hand
         frame = _support_frame(a.support_after, table, placed)
-        if frame is None:
-            raise InvalidDemoFileError(
-                f"demonstration of {task.id}: {a.obj} was put on {a.support_after!r}, which is "
-                "no furniture of the room nor an object placed before"
-            )
+        if frame is None:  # put down on nothing the room knows: no goal to carry it to
+            skipped.append(f"{a.obj}: put on {a.support_after!r}, no furniture nor object placed")
+            continue
         after = Pose.from_array(np.asarray(a.pose_after, dtype=float))
         end = a.t_contact_table or a.interval.t_release
         m = (pre.t >= a.interval.t_grasp) & (pre.t <= end)
@@ -1089,13 +1110,18 @@ class MacroOpsLearner:
         if not demos:
             raise InvalidDemoFileError(f"macro-ops needs a demonstration of {task.id}")
         analysis, tree = analyse(demos[0], task)
-        actions = actions_from(analysis, task)
+        skipped: list[str] = []
+        actions = actions_from(analysis, task, skipped)
         if not actions:
-            raise InvalidDemoFileError(f"demonstration of {task.id} shows no pick-and-place")
-        return MacroOpsSkill(tree.to_dict(), actions)
+            raise InvalidDemoFileError(
+                f"demonstration of {task.id} gives no pick-and-place the robot can do"
+                + (f" ({'; '.join(skipped)})" if skipped else "")
+            )
+        return MacroOpsSkill(tree.to_dict(), actions, skipped)
 
     def skill_from_dict(self, data: dict[str, Any], task: TaskSpec) -> MacroOpsSkill:
-        return MacroOpsSkill(dict(data["tree"]), [PickPlace.from_dict(a) for a in data["actions"]])
+        return MacroOpsSkill(dict(data["tree"]), [PickPlace.from_dict(a) for a in data["actions"]],
+                             [str(x) for x in data.get("skipped", [])])  # fmt: skip
 
 
 __all__ = [
