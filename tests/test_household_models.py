@@ -433,3 +433,34 @@ def test_a_one_kilogram_load_is_held_steady() -> None:
     speed = np.linalg.norm(d.qvel[scene.arm_dof])
     assert sag < 0.006, f"sagged {sag * 1000:.1f} mm"
     assert speed < 1e-2
+
+
+def test_the_base_follows_a_drive_within_a_centimetre() -> None:
+    """1 m straight back along the heading at the platform's limits (0.5 m/s, 0.5 m/s^2: a
+    trapezoid of 1 s each), the servos fed forward as the executor feeds them."""
+    scene, _ = _scene(seed=0)
+    m, d = scene.model, scene.data
+    q0 = scene.arm_q()
+    back = -np.array([np.cos(q0[2]), np.sin(q0[2])])
+    assert ALBERT.base.max_speed == 0.5 and ALBERT.base.max_accel == 0.5
+
+    def profile(t: float) -> tuple[float, float]:
+        if t < 1.0:
+            return 0.25 * t * t, 0.5 * t
+        if t < 2.0:
+            return 0.25 + 0.5 * (t - 1.0), 0.5
+        u = min(t - 2.0, 1.0)
+        return 0.75 + 0.5 * u - 0.25 * u * u, 0.5 - 0.5 * u
+
+    worst = 0.0
+    for i in range(int(round(3.5 / m.opt.timestep))):
+        s, v = profile((i + 1) * m.opt.timestep)
+        target, speed = q0.copy(), np.zeros_like(q0)
+        target[:2] += back * s
+        speed[:2] = back * v
+        d.ctrl[scene.arm_act] = target + scene.servo_lag * speed
+        mujoco.mj_step(m, d)
+        worst = max(worst, float(np.linalg.norm(scene.arm_q()[:2] - target[:2])))
+    assert worst < 0.01, f"{worst * 1000:.1f} mm behind"
+    np.testing.assert_allclose(scene.arm_q()[:2], q0[:2] + back, atol=2e-3)
+    assert abs(scene.arm_q()[2] - q0[2]) < 1e-3

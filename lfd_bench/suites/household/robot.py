@@ -13,11 +13,20 @@ palm along the fingers, F3 on the +y side closing towards -y against F1 and F2.
 
 Hand postures. Each is a tuple of set-points for :data:`HAND_ACTUATORS` (spread angle, then the
 proximal angles of F1, F2, F3, in rad). A grasp type has two: ``<type>_pre`` (the pre-shape: the
-spread set, the fingers open far enough to clear the object) and ``<type>`` (the close: the
-proximal set-points far past where the fingers meet the object, so each finger's servo saturates
-at its 2 N m force limit on the object, the Barrett's "close with torque"; about 20 N at a contact
-0.1 m out on a finger). A planner commands the pre-shape, moves the hand into place, then the
-close; ``open`` opens the fingers and keeps the spread at 0 (a power-prismatic pre-shape).
+spread set, the fingers open) and ``<type>`` (the close: the proximal set-points far past where
+the fingers meet the object, so each finger's servo saturates at its 2.5 N m limit on the object,
+the Barrett's "close with torque": about 25 N at a contact 0.1 m out on a finger; the stalled
+fingers then hold, as the BH8's worm drives do). A planner commands the pre-shape (a
+:class:`~lfd_bench.planning.plan.HandSegment`), moves the hand into place, then the close;
+``open`` opens the fingers and sets the spread to 0. Opening after a tripod or circular grasp:
+command its pre-shape (the spread stays) rather than ``open``, or the spreading fingers sweep.
+
+Grasps (:data:`OBJECT_GRASPS`, checked by tests/test_household_models.py): the power grasps come
+from above (:func:`top_grasp_pose`: tool axis down, palm just above the object); the plate and
+the saucer are pinched at their rims from outside (:func:`rim_grasp_pose`: tool axis 23 deg
+below the horizontal, F1 and F2 sliding under the rim, F3 closing onto it from above). The
+geometry leaves a few millimetres: the top grasps hold with the hand 4 mm off, the rim grasps
+need the fingertips within about 2-3 mm of their height and radius.
 """
 
 from __future__ import annotations

@@ -60,8 +60,8 @@ class Box:
         return bool(np.all(np.abs(local) <= np.asarray(self.half) + margin))
 
     def moved(self, pose: Pose) -> Box:
-        """The box carried by a planar rigid motion (a table's per-trial offset about its
-        origin is applied by the caller through :func:`table_pose`)."""
+        """The box of a moving frame's footprint in the world, for the frame at ``pose`` (the
+        table's boxes are in its own frame: ``TABLE.moved(table_pose(offset))``)."""
         heading = pose.rotation[:, 0]
         yaw = float(np.arctan2(heading[1], heading[0]))
         centre = pose.transform_point(np.array([*self.center, 0.0]))[:2]
