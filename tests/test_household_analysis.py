@@ -515,6 +515,9 @@ def test_recorded_carried_objects_are_identified_and_chained() -> None:
     for i, j in pairs:
         assert an.actions[i].obj == truth[j]["object"]
         assert an.actions[i].mapped is not None
+        # the put-down: the landing's force step and the grip's triggered response (§3, Fig. 2)
+        contact = an.actions[i].t_contact_table
+        assert contact is not None and abs(contact - truth[j]["t_contact_table"]) <= TOL_S
     tree = build_tree(an, demo.task)
     assert len(tree.operators()) == 2 * len(an.actions)
     assert MacroOp.from_json(tree.to_json()).to_dict() == tree.to_dict()
