@@ -45,9 +45,11 @@ APPROACH_FORCE_N = 3.0
 shove. A cup of 0.2-0.3 kg on a wooden table slides under about μ m g ≈ 1-3 N sideways and tips
 from a push near its rim at about as much; the arm's own acceleration at approach speed shakes the
 reading by well under a newton (the hand's ~1.2 kg at ≤ 0.2 m/s²)."""
-PLACE_FORCE_N = 2.0
-"""Force (N) the table pushes up on the carried object that ends a put-down: a fraction of a
-plate's or cup's weight (2-5 N), so the object stands on the table before the hand lets go."""
+PLACE_FORCE_N = 1.0
+"""Force (N) the table pushes up on the carried object that ends a put-down: under half the
+lightest item's weight (the glass and the cup, 0.22 kg: 2.2 N), since a held object that slips
+in the fingers as it lands passes only part of its weight to the wrist (2 N let a glass be
+pressed on through the whole overshoot)."""
 APPROACH_SPEED_M_S = 0.05
 """TCP speed (m/s) of guarded moves: slow enough that the servos stop within a few millimetres of
 the contact (the guard is checked every physics step; the arm's momentum at 5 cm/s is small)."""

@@ -114,11 +114,8 @@ def replay_actions(analysis: Any, task: TaskSpec) -> list[ReplayAction]:
         target_name = _furniture(a.support_after, placed, table)
         source = _support_frame(source_name, table, {})
         target = _support_frame(target_name, table, {})
-        if source is None or target is None:
-            raise InvalidDemoFileError(
-                f"demonstration of {task.id}: {a.obj} moved between {a.support_before!r} and "
-                f"{a.support_after!r}, not both furniture of the room"
-            )
+        if source is None or target is None:  # as macro-ops: left out, not a failed fit
+            continue
         grasp = robot_tcp(a.wrist)
         k = int(np.argmin(np.abs(pre.t - a.interval.t_release)))
         release = robot_tcp(pre.wrist[k])
