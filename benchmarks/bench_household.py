@@ -9,6 +9,9 @@ identification, grasp mapping through the hand's forward kinematics) followed by
 recorded ``glove-human`` one of the first household task where the demonstrator records, else
 the tests' synthetic three-action table setting (about 17 s of streams). Target: under 1 s.
 ``extra_info`` keeps which demonstration was timed, its length and the actions found.
+
+Measured (2-core machine at load average 10): the recorded lay-table demonstration (35.5 s of
+streams, four pick-and-places) 71 ms median; the synthetic one 23 ms.
 """
 
 from __future__ import annotations
