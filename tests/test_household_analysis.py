@@ -446,7 +446,7 @@ def _no_contact(d: Demonstration) -> Demonstration:
 @pytest.mark.parametrize(
     ("spoil", "message"),
     [
-        (_bad_glove, "glove/joints has \\(18,\\) sensors; the glove has 22"),
+        (_bad_glove, "glove/joints has 18 sensors; the glove has 22"),
         (_nan_force, "'glove/forces' contains NaN"),
         (_negative_force, "negative forces \\(-0.5 N on the middle"),
         (_no_contact, "no contact"),

@@ -279,7 +279,7 @@ def analyse(
     """Preprocess, segment and analyse a whole demonstration (bad input: one-line
     :class:`~lfd_bench.exceptions.InvalidDemoFileError`)."""
     pre = preprocess(demo)
-    intervals = segment(pre)
+    intervals = segment(pre, f"demonstration of {demo.task}")
     if not intervals:
         raise InvalidDemoFileError(
             f"demonstration of {demo.task} has no grasp: every fingertip contact came without "

@@ -103,8 +103,9 @@ def validate(demo: Demonstration) -> None:
     forces = demo.stream(FORCES)
     tracker = demo.stream(TRACKER)
     if glove.x.ndim != 2 or glove.x.shape[1] != len(GLOVE_JOINTS):
+        width = glove.x.shape[1] if glove.x.ndim == 2 else f"shape {glove.x.shape[1:]} of"
         raise InvalidDemoFileError(
-            f"{where}: {GLOVE} has {glove.x.shape[1:] or 'no'} sensors; the glove has "
+            f"{where}: {GLOVE} has {width} sensors; the glove has "
             f"{len(GLOVE_JOINTS)} ({', '.join(GLOVE_JOINTS[:3])}, ...)"
         )
     if forces.x.ndim != 2 or forces.x.shape[1] != len(FINGERS):

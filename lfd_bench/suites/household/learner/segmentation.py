@@ -298,7 +298,7 @@ def _release_instant(
     return best
 
 
-def segment(pre: Preprocessed) -> list[GraspInterval]:
+def segment(pre: Preprocessed, where: str = "demonstration") -> list[GraspInterval]:
     """The grasp intervals of a demonstration (§3 trajectory segmentation), in time order.
 
     Raises :class:`InvalidDemoFileError` when there is no contact at all: a pick-and-place
@@ -308,7 +308,7 @@ def segment(pre: Preprocessed) -> list[GraspInterval]:
     found = contacts(fsum, t)
     if not found:
         raise InvalidDemoFileError(
-            f"demonstration has no contact: the summed fingertip force never exceeds "
+            f"{where} has no contact: the summed fingertip force never exceeds "
             f"{FORCE_ON_N} N for {MIN_CONTACT_S} s (peak {fsum.max():.2f} N)"
         )
     s = finger_speed(pre)
