@@ -7,14 +7,19 @@ the analysis of trajectories of finger poses, velocity and acceleration w.r.t. t
 
 Ours, on the preprocessed force clock (:mod:`.preprocess`):
 
-1. The summed fingertip force crosses :data:`FORCE_ON_N` upward (contact) and later falls below
-   :data:`FORCE_OFF_N` (release): a threshold with hysteresis, so sensor noise around one level
-   does not chatter. Contacts apart by less than :data:`MERGE_S` are one.
-2. Each crossing is fused with the finger motion: the fingers close onto the object and stop
-   (the flexion speed's minimum, where the acceleration changes sign, after a closing peak) and
-   open again to let go (the minimum before the opening peak). A grasp crossing is moved to
-   that minimum; a force rise without a finger-motion peak around it (a knock, a sensor blip)
-   is no grasp and is dropped. A release without an opening motion keeps its crossing.
+1. The summed fingertip force (low-passed at :data:`CONTACT_CUTOFF_HZ`) crosses
+   :data:`FORCE_ON_N` upward (contact) and later falls below :data:`FORCE_OFF_N` (release),
+   both counted from the pads' noise floor (:func:`force_floor`): a threshold with
+   hysteresis, so sensor noise around one level does not chatter. Contacts apart by less than
+   :data:`MERGE_S` are one.
+2. Each contact is fused with the finger motion. Closing and opening motions are peaks of the
+   flexion speed (:func:`finger_speed`) while the summed flexion rate (:func:`closure_rate`)
+   is positive or negative. The grasp instant is where the closing motion that builds the grip
+   (the largest force rise across it, of those around the onset and during the contact) comes
+   to rest: its velocity minimum (the acceleration's sign change) or where its speed has died
+   to a tenth of the peak. The release instant is where the opening motion starts after which
+   the contact has ended. A contact without a closing motion (a knock, a sensor blip) is no
+   grasp and is dropped; a release without an opening motion keeps its force crossing.
 
 :func:`segmentation_accuracy` scores found intervals against the demonstration's truth
 (``meta["truth/actions"]``) with a stated tolerance (:data:`TOL_S`).
