@@ -41,6 +41,7 @@ from lfd_bench.suites.household.robot import (  # noqa: E402
     TOUCH_SENSORS,
     laser_ranges,
     object_grasp_pose,
+    rim_approach_pose,
 )
 
 TASK = "household/lay-table-v1"
@@ -382,7 +383,7 @@ def _arm_ik():
     attach_robot(root, ALBERT)
     m = mujoco.MjModel.from_xml_string(root.to_xml_string(), assets=root.get_assets())
     joints = [f"{ALBERT.prefix}/{j}" for j in ALBERT.arms[0].joints]
-    return m, SiteIK(m, ALBERT.tcp_site("arm"), joints, freeze_others=False, max_iters=300)
+    return m, SiteIK(m, ALBERT.tcp_site("arm"), joints, freeze_others=True, max_iters=300)
 
 
 PINCH_IN_HAND = Pose(np.array([0.0, 0.0, 0.19]), np.array([1.0, 0.0, 0.0, 0.0]))
@@ -392,8 +393,13 @@ REACH_CASES = {
     "glass on the counter, far": ("hh_glass", (0.65, 0.0, room.COUNTER_TOP)),
     "cup on the table, to the side": ("hh_cup", (0.55, -0.2, room.TABLE_TOP)),
     "jar onto the shelf": ("hh_jar", (0.55, 0.0, room.SHELF_TOP)),
-    "plate rim on the table": ("hh_plate", (0.70, 0.0, room.TABLE_TOP)),
+    # A rim grasp holds the flange 0.18 m back from the fingertips: the wrist must stay 0.4 m
+    # from the shoulder (the elbow bends 120 deg at most), so the plate is picked from further.
+    "plate rim on the counter": ("hh_plate", (0.85, 0.0, room.COUNTER_TOP)),
+    "plate rim on the table": ("hh_plate", (0.90, 0.0, room.TABLE_TOP)),
 }
+PICK_DISTANCE = {"hh_glass": 0.62, "hh_plate": 0.85}
+"""How far from the item the base parks for the pick test (m, base centre to item centre)."""
 
 
 @pytest.mark.parametrize("case", list(REACH_CASES))
@@ -464,3 +470,59 @@ def test_the_base_follows_a_drive_within_a_centimetre() -> None:
     assert worst < 0.01, f"{worst * 1000:.1f} mm behind"
     np.testing.assert_allclose(scene.arm_q()[:2], q0[:2] + back, atol=2e-3)
     assert abs(scene.arm_q()[2] - q0[2]) < 1e-3
+
+
+def _arm_plan_to(scene, q_from: np.ndarray, q_to: np.ndarray, name: str, seconds: float):  # noqa: ANN001, ANN202
+    from lfd_bench.planning.plan import ArmSegment
+
+    t = np.linspace(0.0, seconds, 50)
+    s = (t / seconds) ** 2 * (3.0 - 2.0 * t / seconds)
+    return ArmSegment(name, t, q_from + np.outer(s, q_to - q_from))
+
+
+@pytest.mark.parametrize("asset_name", [("hh_glass", "glass"), ("hh_plate", "plate")])
+def test_the_robot_picks_from_the_counter_with_its_arm(asset_name: tuple[str, str]) -> None:
+    """The whole robot through the executor: the base parked facing the item on the counter,
+    the arm above the grasp, down to it (IK), the hand closed, the item lifted 10 cm; the item
+    comes up in the hand and the robot never touches the counter."""
+    from lfd_bench.planning.plan import HandSegment, Plan
+    from lfd_bench.sim.executor import Executor
+
+    asset, name = asset_name
+    scene, _ = _scene(seed=0)
+    m, d = scene.model, scene.data
+    item = scene.object_pose(name)
+    heading = np.pi / 2  # facing the counter (north)
+    base = Pose(np.array([item.pos[0], item.pos[1] - PICK_DISTANCE[asset], 0.0]), yaw_quat(heading))
+    _, ik = _arm_ik()
+    local = base.inverse() @ item
+    grasp = object_grasp_pose(asset, local, approach_yaw=0.0)
+    spec = OBJECT_GRASPS[asset]
+    # A rim grasp comes down beside the edge and slides in; a top grasp comes straight down.
+    beside = rim_approach_pose(grasp, 0.0) if spec.approach == "rim" else grasp
+    above = Pose(beside.pos + np.array([0.0, 0.0, 0.08]), beside.quat)
+    seed = np.asarray(ALBERT.home[3:])
+    q_above = ik.solve(above @ PINCH_IN_HAND, seed)
+    q_beside = ik.solve(beside @ PINCH_IN_HAND, q_above)
+    q_grasp = ik.solve(grasp @ PINCH_IN_HAND, q_beside)
+    lift = Pose(grasp.pos + np.array([0.0, 0.0, LIFT]), grasp.quat)
+    q_lift = ik.solve(lift @ PINCH_IN_HAND, q_grasp)
+    b = np.array([base.pos[0], base.pos[1], heading])
+    scene.set_base_pose(base)
+    scene.set_arm(np.concatenate([b, q_above]))
+    scene.set_hand(0, f"{spec.grasp}_pre")
+    mujoco.mj_forward(m, d)
+    full = lambda q: np.concatenate([b, q])  # noqa: E731
+    plan = Plan((
+        HandSegment("pre-shape", f"{spec.grasp}_pre", 0.6),
+        _arm_plan_to(scene, full(q_above), full(q_beside), "down", 1.5),
+        _arm_plan_to(scene, full(q_beside), full(q_grasp), "in", 1.0),
+        HandSegment("close", spec.grasp, 1.2),
+        _arm_plan_to(scene, full(q_grasp), full(q_lift), "lift", 1.5),
+    ))  # fmt: skip
+    z0 = float(scene.object_pose(name).pos[2])
+    Executor(scene).run(plan)
+    risen = float(scene.object_pose(name).pos[2]) - z0
+    assert risen > 0.8 * LIFT, f"{name} rose {risen * 100:.1f} cm"
+    assert name in scene.touched_objects(0)
+    assert scene.robot_touched == set(), scene.robot_touched

@@ -24,7 +24,8 @@ command its pre-shape (the spread stays) rather than ``open``, or the spreading 
 Grasps (:data:`OBJECT_GRASPS`, checked by tests/test_household_models.py): the power grasps come
 from above (:func:`top_grasp_pose`: tool axis down, palm just above the object); the plate and
 the saucer are pinched at their rims from outside (:func:`rim_grasp_pose`: tool axis 23 deg
-below the horizontal, F1 and F2 sliding under the rim, F3 closing onto it from above). The
+below the horizontal, F1 and F2 sliding under the rim from outside, :func:`rim_approach_pose`,
+F3 closing onto it from above). The
 geometry leaves a few millimetres: the top grasps hold with the hand 4 mm off, the rim grasps
 need the fingertips within about 2-3 mm of their height and radius.
 """
@@ -174,6 +175,18 @@ def rim_grasp_pose(
     target = np.asarray(centre, dtype=float) - radial * inward
     target[2] = float(centre[2]) + RIM_TIP_HEIGHT
     return Pose.from_matrix(rot, target - rot @ tips)
+
+
+RIM_SLIDE = 0.03
+"""How far (m) outside its grasp pose a rim grasp comes down: F1 and F2 reach under the rim
+only from outside, so the hand descends beside the edge and slides in horizontally."""
+
+
+def rim_approach_pose(grasp_pose: Pose, approach_yaw: float, slide: float = RIM_SLIDE) -> Pose:
+    """Where a rim grasp's hand comes down before sliding in: ``grasp_pose`` moved ``slide``
+    back against ``approach_yaw`` (the direction from the hand to the object's centre)."""
+    back = -slide * np.array([np.cos(approach_yaw), np.sin(approach_yaw), 0.0])
+    return Pose(grasp_pose.pos + back, grasp_pose.quat)
 
 
 @dataclass(frozen=True)
