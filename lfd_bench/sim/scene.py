@@ -368,8 +368,11 @@ class Scene:
         """Names of the bodies each object touched at any trace sample (the floor's is
         ``world``; another object's its name), hands left out."""
         self.robot_touched: set[str] = set()
-        """Bodies outside the robot that a robot geom (links, platform or hand) touched at any
-        trace sample, objects left out (furniture, walls: a collision)."""
+        """Bodies outside the robot that a geom of the robot other than its hands (links,
+        platform, head) touched at any trace sample, objects left out (a collision)."""
+        self.hand_touched: set[str] = set()
+        """Bodies outside the robot that a hand touched at any trace sample, objects left out
+        (a fingertip on the table an item is set down on; a hand that hit a wall)."""
         self.tcp_reference: dict[int, tuple[np.ndarray, np.ndarray]] = {}
         """arm index -> (times (N,), poses (N, 7)): the TCP trajectory the running plan meant
         to follow, on the scene's clock (set by the executor from ``Plan.tcp_reference``)."""
@@ -430,8 +433,9 @@ class Scene:
             o1, o2 = int(self.geom_object[g1]), int(self.geom_object[g2])
             r1, r2 = bool(self.robot_body[b1]), bool(self.robot_body[b2])
             if (r1 and o2 < 0 and not r2) or (r2 and o1 < 0 and not r1):
-                other = b2 if r1 else b1
-                self.robot_touched.add(self._root_name(other))
+                mine, other = (b1, b2) if r1 else (b2, b1)
+                log = self.hand_touched if self.hand_body[mine] else self.robot_touched
+                log.add(self._root_name(other))
             for obj, other_geom, other_body in ((o1, g2, b2), (o2, g1, b1)):
                 if obj < 0 or self.hand_body[other_body]:
                     continue
