@@ -168,6 +168,13 @@ def _box_was_on_the_floor(scene: Scene) -> None:
     _unpacked(scene)
 
 
+def _hand_hit_a_chair(scene: Scene) -> None:
+    """A scripted trace: the hand touched a chair (the table's or the counter's surface would be
+    allowed: a fingertip under a plate's rim reaches the table as it lands)."""
+    _laid(scene)
+    scene.hand_touched.update({"table", "counter", "chair_e"})
+
+
 Case = Callable[[Scene], None]
 CASES: dict[str, tuple[Case, list[tuple[str, Case, str]]]] = {
     LAY: (
@@ -181,6 +188,7 @@ CASES: dict[str, tuple[Case, list[tuple[str, Case, str]]]] = {
             ("unbroken", _cup_knocked, "(broken)"),
             ("let go of", _hand_closed, "hand never let go"),
             ("no collision", _robot_hit_the_counter, "robot collided with counter"),
+            ("hand on a chair", _hand_hit_a_chair, "robot collided with chair_e"),
         ],
     ),
     UNPACK: (
@@ -223,6 +231,14 @@ def test_one_clause_broken_fails_naming_it(task_id: str, clause: str) -> None:
     ok, why, _ = _judge(scene)
     assert not ok
     assert why is not None and reason in why, why
+
+
+def test_the_hand_may_touch_the_supports() -> None:
+    scene = _fresh(LAY)
+    _laid(scene)
+    scene.hand_touched.update({"table", "counter"})
+    ok, why, _ = _judge(scene)
+    assert ok, why
 
 
 def test_the_place_setting_moves_with_the_table() -> None:

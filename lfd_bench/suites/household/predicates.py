@@ -12,8 +12,8 @@ within ``cup_on_saucer`` (m) of the saucer's centre and touching it, every item 
 "broken" (no item's summed contact normal force from anything but the robot's hand above
 ``max_impact_g`` times its weight, at any physics step), nothing let fall (sinking faster than
 ``max_fall_speed`` between trace samples: released above its support, or knocked off it), and
-the robot never
-touched the furniture or walls.
+the robot never touched the furniture or walls, except its hand on the surfaces items are taken
+from and set down on (:data:`SUPPORTS`).
 
 ``groceries_unpacked``: every grocery on the shelf (inside its area, resting at its height),
 upright, let go of, never on the floor or let fall, the robot clear of the furniture.
@@ -39,9 +39,12 @@ from lfd_bench.suites.household import room
 
 FLOOR = "world"
 """The floor's body in the logs (the scene file's static geoms sit on the world body)."""
-ALLOWED_ROBOT_CONTACTS = frozenset()
-"""Bodies the robot may touch: none. The base rides its planar joints and its wheels are visual,
-so it never touches the floor; a hand setting an item down touches the item only."""
+SUPPORTS = frozenset({"table", "counter", "tray", "cupboard"})
+"""What the hand may touch besides the items: the surfaces items are taken from and set down on
+(a fingertip under a plate's rim reaches the table as the plate lands). Nothing else of the robot
+may touch anything: the base rides its planar joints and its wheels are visual, so not even the
+floor; a hand on a wall, a chair or the floor, or an arm link or the platform on anything, is a
+collision."""
 
 
 def _table_pose(scene: Scene):  # noqa: ANN202 - a Pose
@@ -90,7 +93,8 @@ def _common_why(scene: Scene, items: list[str], max_tilt_deg: float, max_fall_sp
             return f"{item} not upright ({tilt_deg(scene, item):.0f} deg)"
     if not hands_released(scene):
         return "hand never let go"
-    hit = sorted(scene.robot_touched - ALLOWED_ROBOT_CONTACTS - set(scene.rigid_names))
+    objects = set(scene.rigid_names)
+    hit = sorted((scene.robot_touched | (scene.hand_touched - SUPPORTS)) - objects)
     if hit:
         return f"robot collided with {', '.join(hit)}"
     return None
