@@ -790,14 +790,14 @@ def _turns(n: int) -> list[float]:
     return out
 
 
-def grasp_variants(action: PickPlace, yaw_symmetry: int) -> list[Pose]:
+def grasp_variants(action: PickPlace, yaw_symmetry: int) -> list[tuple[Pose, np.ndarray]]:
     """The mapped grasp and the grasps that are the same to the object and the hand: turned
     about a symmetric object's axis, and about the approach axis of a symmetric closing
     posture, the demonstrated one first, then all of them raised a little
     (:data:`GRASP_RAISES_M`). Our addition (the paper maps one grasp): the robot stands where it
     can, not where the person stood, a round cup is the same cup turned, and the robot's palm is
     thicker than the person's, so a hand held level at the person's height can hit the
-    counter."""
+    counter. Each comes with its approach direction in the object's frame."""
     object_turns = _turns(OBJECT_TURNS if yaw_symmetry == 0 else max(1, yaw_symmetry))
     hand_turns = _turns(HAND_TURNS.get(action.posture, 1))
     out = []
@@ -806,7 +806,8 @@ def grasp_variants(action: PickPlace, yaw_symmetry: int) -> list[Pose]:
             for roll in hand_turns:
                 turn_obj = Pose(np.array([0.0, 0.0, dz]), yaw_quat(yaw))
                 turn_hand = Pose(np.zeros(3), _about_z(roll))
-                out.append(turn_obj @ action.grasp_in_object @ turn_hand)
+                rel = turn_obj @ action.grasp_in_object @ turn_hand
+                out.append((rel, turn_obj.rotation @ action.approach_in_object))
     return out
 
 
@@ -829,9 +830,9 @@ def pick(tp: TrialPlanner, action: PickPlace, obj: Pose, yaw_symmetry: int = 1) 
     support = tp.room.support_under(obj.pos[:2])
     tp.joint_move("tuck", tp.tuck)
     failures = []
-    for rel in grasp_variants(action, yaw_symmetry):
+    for rel, approach in grasp_variants(action, yaw_symmetry):
         grasp = obj @ rel
-        a = grasp.rotation[:, 2]
+        a = obj.rotation @ approach
         pre = Pose(grasp.pos - a * PRE_GRASP_M, grasp.quat)
         lift = backed_off(grasp, LIFT_BACK_M, LIFT_UP_M)
         try:
@@ -1059,6 +1060,28 @@ def _support_frame(name: str, table: Pose, placed: dict[str, Pose]) -> Pose | No
     return None if support is None else support.frame
 
 
+APPROACH_WINDOW_S = 0.3
+"""The demonstrated approach direction is the wrist's motion over this last stretch before the
+grasp (the reach's final, slow part)."""
+MIN_APPROACH_M = 0.01
+"""Shorter than this, that motion is noise: the hand's tool axis is taken instead."""
+
+
+def demo_approach(pre: Any, a: Any, tcp: Pose, obj: Pose) -> np.ndarray:
+    """§4's "main approach direction vector" of one grasp, in the object's frame: where the
+    demonstrated wrist moved over the last :data:`APPROACH_WINDOW_S` before the grasp (the
+    mapped hand's tool axis where it hardly moved). A rim pinch is slid in from the side even
+    though the hand's axis points down at the rim."""
+    t0 = a.interval.t_grasp
+    i1 = int(np.searchsorted(pre.t, t0))
+    i0 = int(np.searchsorted(pre.t, t0 - APPROACH_WINDOW_S))
+    if 0 <= i0 < i1 < len(pre.t):
+        move = pre.wrist[i1, :3] - pre.wrist[i0, :3]
+        if np.linalg.norm(move) >= MIN_APPROACH_M:
+            return obj.rotation.T @ (move / np.linalg.norm(move))
+    return tcp.rotation[:, 2]
+
+
 def actions_from(analysis: Any, task: TaskSpec, skipped: list[str] | None = None
                  ) -> list[PickPlace]:  # fmt: skip
     """One :class:`PickPlace` per analysed action with an object, a mapped grasp and a support
@@ -1083,6 +1106,8 @@ def actions_from(analysis: Any, task: TaskSpec, skipped: list[str] | None = None
             skipped.append(f"{a.obj}: put on {a.support_after!r}, no furniture nor object placed")
             continue
         after = Pose.from_array(np.asarray(a.pose_after, dtype=float))
+        before = Pose.from_array(np.asarray(a.pose_before if a.pose_before is not None
+                                            else a.pose_after, dtype=float))  # fmt: skip
         end = a.t_contact_table or a.interval.t_release
         m = (pre.t >= a.interval.t_grasp) & (pre.t <= end)
         wrist = pre.wrist[m, :3]
@@ -1092,7 +1117,7 @@ def actions_from(analysis: Any, task: TaskSpec, skipped: list[str] | None = None
         )
         out.append(PickPlace(
             object=a.obj, grasp_type=a.grasp_type, posture=a.mapped.posture,
-            grasp_in_object=tcp, approach_in_object=tcp.rotation[:, 2],
+            grasp_in_object=tcp, approach_in_object=demo_approach(pre, a, tcp, before),
             target=a.support_after, place_in_support=frame.inverse() @ after,
             transfer=transfer,
         ))  # fmt: skip
