@@ -291,8 +291,11 @@ class _Person:
             self.d.mocap_pos[self.h.mocap] = pos + self._tremor(float(self.d.time))
             self.d.mocap_quat[self.h.mocap] = slerp(w0.quat, w1.quat, u)
             self.d.ctrl[self.h.act] = q0 + u * (q1 - q0) + self._reflex(float(self.d.time))
+            # mj_step computes positions, contacts and sensors for the state it starts from and
+            # then integrates: the joint angles of that state are the ones before the step.
+            t, q = float(self.d.time), self.d.qpos[self.h.qpos].copy()
             mujoco.mj_step(self.m, self.d)
-            self._sample()
+            self._sample(t, q)
         self.wrist, self.q = Pose(w1.pos.copy(), w1.quat.copy()), q1.copy()
 
     def _reflex(self, t: float) -> np.ndarray:
@@ -310,11 +313,12 @@ class _Person:
             out[axis] = np.sin(2 * np.pi * f * t + ph).sum()
         return out * self.tremor_m / np.sqrt(1.5 * 3)
 
-    def _sample(self) -> None:
+    def _sample(self, t: float, q: np.ndarray) -> None:
+        """Log the state ``mj_step`` just computed (time ``t``, hand joints ``q``)."""
         d, h, log = self.d, self.h, self.log
-        log.t.append(float(d.time))
+        log.t.append(t)
         log.wrist.append(np.concatenate([d.xpos[h.palm], d.xquat[h.palm]]))
-        log.q.append(d.qpos[h.qpos].copy())
+        log.q.append(q)
         log.forces.append(d.sensordata[h.touch].copy())
         log.tips.append(d.site_xpos[h.tips].copy())
         log.palm.append(d.site_xpos[h.palm_site].copy())
@@ -345,7 +349,7 @@ class _Person:
         self.wrist, self.q = rest, RELAXED.copy()
         self.h.place(self.d, rest, RELAXED)
         mujoco.mj_forward(self.m, self.d)
-        self._sample()
+        self._sample(float(self.d.time), self.d.qpos[self.h.qpos].copy())
 
     def pick_and_place(self, action: PickPlace) -> dict[str, Any]:
         st = self.stage
@@ -382,9 +386,10 @@ class _Person:
         carry_h = max(self.wrist.pos[2], wrist_place.pos[2] + action.transfer_height)
         over = Pose(np.array([wrist_place.pos[0], wrist_place.pos[1], carry_h]), wrist_place.quat)
         up = Pose(np.array([self.wrist.pos[0], self.wrist.pos[1], carry_h]), self.wrist.quat)
-        mid = Pose(0.5 * (up.pos + over.pos), slerp(up.quat, over.quat, 0.5))
-        self.move(action.transfer_s * 0.5, self._jittered(mid, 2.0))
-        self.move(action.transfer_s * 0.5, self._jittered(over))
+        # The carry: straight up off the support, then one minimum-jerk stroke across (a
+        # person walking with it; stopping half-way would double the accelerations).
+        self.move(0.3 * action.transfer_s * (carry_h - self.wrist.pos[2]) / 0.2 + 0.05, up)
+        self.move(action.transfer_s, self._jittered(over))
         self.watch, self.touchdown = action.object, None
         self.reflex_gain = np.radians(REFLEX_DEG) * np.sign(g.closed - g.contact)
         self.move(LOWER_S, press)

@@ -487,12 +487,14 @@ class HandGrasp:
 
     @property
     def release(self) -> np.ndarray:
-        """The hand that lets go: the grasping fingers straight, the thumb in the palm's plane
-        (from the grasp they extend away from the object); fingers curled out of the grasp
-        stay curled (straightening, they would sweep through the object)."""
+        """The hand that lets go: the grasping fingers straight (from the grasp they extend
+        away from the object), the thumb at its contact posture (its joints' axes are oblique,
+        :func:`_thumb`: swung open it would drag the object; the hand's retreat takes it off),
+        the other fingers as they were."""
         out = self.contact.copy()
         for i, name in enumerate(JOINTS):
-            if name.split("_")[0] in self.fingers:
+            finger = name.split("_")[0]
+            if finger in self.fingers and finger != "thumb":
                 out[i] = OPEN_HAND[i]
         return out
 
@@ -501,12 +503,16 @@ SQUEEZE_DEG = 18.0
 """How far past the contact posture the closing target flexes each joint of the grasping
 fingers (deg): with :data:`FINGER_KP` a few newtons per fingertip, a holding grip (Westling and
 Johansson 1984, Exp. Brain Res. 53: grip forces of 2-8 N for objects of 200-400 g)."""
+TRIPOD_SQUEEZE_DEG = 25.0
+"""The tripod on a flat saucer squeezes harder: three fingertips on a low rim, its weight far
+from any of them (tuned in the simulation: at 18 deg the saucer slipped out during the carry)."""
 _FLEXORS = ("_mcp", "_pip", "_dip", "_ip", "thumb_cmc_abd", "thumb_cmc_flex")
 
 
-def _squeeze(contact: np.ndarray, fingers: tuple[str, ...], deg: float = SQUEEZE_DEG) -> np.ndarray:
+def _squeeze(contact: np.ndarray, fingers: tuple[str, ...], deg: float | None = None) -> np.ndarray:
     """The closing target: every flexing joint of the grasping fingers ``deg`` past the
     contact posture (within range); a negative ``deg`` opens the hand from it."""
+    deg = SQUEEZE_DEG if deg is None else deg
     lo, hi = joint_ranges().T
     out = contact.copy()
     for i, name in enumerate(JOINTS):
@@ -521,13 +527,18 @@ _TOP_AXES = np.column_stack([[0, 0, -1.0], [0, 1.0, 0], [1.0, 0, 0]])
 """Top grasps: palm down, fingers pointing along the approach, thumb on the near side."""
 
 
+WRAP_AXIS = (-0.007, -0.02, 0.045)
+"""Where a wrapped object's axis lies in the wrist frame (m): its surface 7 mm into the palm (the palm presses against it, the weld yields),
+centred across the palm and over the distal metacarpals, under the proximal phalanges."""
+
+
 def _wrap(
     grasp_type: str, radius: float, height: float, spread: float, grip: float | None = None
 ) -> HandGrasp:
     """A power grasp from the side (Cutkosky 1989: medium wrap; power sphere with the fingers
     spread): the object against the palm, the fingers round its far side, the thumb over them.
     ``spread`` (deg) abducts the fingers (0 for the prismatic wrap)."""
-    axis = np.array([PALM_CENTRE[0] + radius + 0.003, -0.012, 0.045])
+    axis = np.array([PALM_CENTRE[0] + radius + WRAP_AXIS[0], WRAP_AXIS[1], WRAP_AXIS[2]])
     grip_h = min(0.045, 0.45 * height) if grip is None else grip
     wrist = Pose(np.array([0.0, 0.0, grip_h]) - _SIDE_AXES @ axis, _mat_quat(_SIDE_AXES))
     spread_y = {"index": 0.6, "middle": 0.0, "ring": -0.6, "little": -1.2}
@@ -568,8 +579,9 @@ def _top(
     fingers = {"thumb_index": ("thumb", "index"), "tripod": ("thumb", "index", "middle")}.get(
         grasp_type, FINGERS
     )
-    curl = {k: v for k, v in CURLED.items() if k.split("_")[0] not in fingers}
-    base = posture(**curl)
+    # Fingers out of a grasp from above stay loosely extended, level with the palm: curled,
+    # they would reach down into a flat object (a saucer's well) and hook its rim on letting go.
+    base = OPEN_HAND.copy()
     a = np.radians(28.0)
 
     def targets(half: float, c: np.ndarray) -> dict[str, np.ndarray]:
@@ -592,7 +604,7 @@ def _top(
     zero = np.zeros(3)
     # The pad centres sit 4 mm inside the skin (:func:`_pad`): at contact they are that far out.
     contact, centre = solve_centred(targets(width / 2 + 0.004, zero), base, centre)
-    closed = _squeeze(contact, fingers)
+    closed = _squeeze(contact, fingers, TRIPOD_SQUEEZE_DEG if grasp_type == "tripod" else None)
     preshape = solve_posture(targets(width / 2 + 0.03, centre), contact)
     point = np.array([-reach, 0.0, grip_height])
     wrist = Pose(point - _TOP_AXES @ centre, _mat_quat(_TOP_AXES))
@@ -605,7 +617,7 @@ def _mat_quat(mat: np.ndarray) -> np.ndarray:
     return mat_to_quat(mat)
 
 
-FLAT_DEPTH = 0.09
+FLAT_DEPTH = 0.095
 """Fingertips' meeting point below the receiver for a flat object (m): the palm 6 cm above it,
 so fingers curled into the palm (ring, little) clear its rim (they reach about 5 cm below it)."""
 RIM_RADIUS = 0.09
