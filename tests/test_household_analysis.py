@@ -63,22 +63,48 @@ def synthetic(seed: int = 0, dynamic: bool = False, blips: tuple[float, ...] = (
     return make_demo(acts, seed=seed, cfg=SynthConfig(blips=list(blips)))
 
 
+RECORDED_TASK = "household/lay-table-v1"
+RECORDED_OBJECTS = ("cup", "glass")
+"""The recorded demonstration: the lay-table script's cup and glass actions only (half the
+recording time of the whole script; both are carried and put down by the person's hand)."""
+
+
 @cache
 def recorded() -> Demonstration:
-    """A real glove-human recording of the first household task, if the demonstrator records."""
-    from lfd_bench.harness.pipeline import demo_seed, record_demo
-    from lfd_bench.tasks import get_task, registry
+    """A real glove-human recording of part of the lay-table script, if the demonstrator
+    records (and the whole script through the harness where its script API has changed)."""
+    from lfd_bench.tasks import registry
 
-    ids = registry().ids("household")
-    if not ids:
-        pytest.skip("no household task files yet")
+    if RECORDED_TASK not in registry().ids("household"):
+        pytest.skip("no lay-table task file yet")
     try:
-        demo = record_demo(get_task(ids[0]), demo_seed(0, 0))
+        demo = _record_part()
     except NotImplementedError:
         pytest.skip("glove-human cannot record yet")
     if "truth/actions" not in demo.meta:
         pytest.skip("the recording holds no truth/actions yet")
     return demo
+
+
+def _record_part() -> Demonstration:
+    from pathlib import Path
+
+    import tomllib
+
+    try:
+        from lfd_bench.suites.household.demonstrator import record_script, script_path
+        from lfd_bench.suites.household.script import parse_glove_script
+    except ImportError:
+        from lfd_bench.harness.pipeline import demo_seed, record_demo
+        from lfd_bench.tasks import get_task
+
+        return record_demo(get_task(RECORDED_TASK), demo_seed(0, 0))
+    from lfd_bench.sim.scene import scene_for
+
+    raw = tomllib.loads(script_path(RECORDED_TASK).read_text(encoding="utf-8"))
+    raw["action"] = [a for a in raw["action"] if a["object"] in RECORDED_OBJECTS]
+    script = parse_glove_script(raw, Path("lay-table-cup-and-glass.toml"))
+    return record_script(scene_for(RECORDED_TASK), script, 0)
 
 
 def _with(demo: Demonstration, name: str, s: Stream) -> Demonstration:
