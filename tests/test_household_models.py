@@ -344,6 +344,11 @@ def test_each_object_is_held_through_a_shake(asset: str) -> None:
     # Lifted with the hand (a rim-pinched plate hangs tilted, so its centre rises a little less).
     assert lifted > 0.8 * LIFT, f"{asset} rose {lifted * 100:.1f} cm"
     assert worst < HELD_TOL, f"{asset} moved {worst * 100:.2f} cm in the hand"
+    # The hand spec's "released" rule does not mistake the grasp for an open hand.
+    m, d = rig.m, rig.d
+    closed = sum(d.qpos[m.jnt_qposadr[m.joint(f"hand/{j}").id]] for j in ALBERT.hand.opening_joints)
+    opening = 3 * 2.44 - closed
+    assert opening < ALBERT.hand.released_opening, f"opening {opening:.2f} rad counts as let go"
 
 
 @pytest.mark.parametrize("asset", ["hh_glass", "hh_saucer"])
@@ -526,3 +531,18 @@ def test_the_robot_picks_from_the_counter_with_its_arm(asset_name: tuple[str, st
     assert risen > 0.8 * LIFT, f"{name} rose {risen * 100:.1f} cm"
     assert name in scene.touched_objects(0)
     assert scene.robot_touched == set(), scene.robot_touched
+
+
+def test_an_opened_hand_counts_as_released() -> None:
+    """After a grasp the open posture brings the fingers back within the released rule."""
+    spec = OBJECT_GRASPS["hh_glass"]
+    rig = Rig("hh_glass")
+    obj = _object_start("hh_glass")
+    rig.start(object_grasp_pose("hh_glass", obj), f"{spec.grasp}_pre", obj)
+    rig.d.ctrl[rig.acts] = HAND_POSTURES[spec.grasp]
+    rig.run(1.0)
+    rig.d.ctrl[rig.acts] = HAND_POSTURES["open"]
+    rig.run(1.0)
+    m, d = rig.m, rig.d
+    closed = sum(d.qpos[m.jnt_qposadr[m.joint(f"hand/{j}").id]] for j in ALBERT.hand.opening_joints)
+    assert 3 * 2.44 - closed >= ALBERT.hand.released_opening

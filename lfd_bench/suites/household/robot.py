@@ -263,10 +263,12 @@ ALBERT = register_robot(
             actuators=HAND_ACTUATORS,
             postures=HAND_POSTURES,
             opening_joints=("f1_prox", "f2_prox", "f3_prox"),
-            # The opening is 3 x 2.44 rad minus the three proximal angles: a hand whose fingers
-            # are back within 0.1 rad of open on average (7.32 - 0.3) has let go; every grasp
-            # closes the fingers by at least 0.3 rad each.
-            released_opening=7.02,
+            # The opening is 3 x 2.44 rad minus the three proximal angles. An opened hand's
+            # fingers stall within 0.04 rad of 0 (joint friction 1 N m / kp 25): at most 0.12
+            # rad in all; the widest grasps close them by 0.28 rad in all (the 7 cm glass: F1
+            # and F2 0.14 each pressing it against a straight F3; the can 0.35, the box 0.31).
+            # Halfway: 7.32 - 0.2.
+            released_opening=7.12,
             tcp_site="pinch",
         ),
         arms=(ArmSpec("arm", ARM_JOINTS, "attachment_site", "hand"),),
