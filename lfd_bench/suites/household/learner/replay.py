@@ -53,6 +53,9 @@ from lfd_bench.suites.household.learner.learner import (
 )
 from lfd_bench.tasks import TaskSpec
 
+RELEASE_WINDOW_S = 0.2
+"""The palm at the put-down: the median wrist over this last stretch before the object met the
+table (the analysis' put-down instant, else the release)."""
 POSTURE = "closed"
 """The one grasp of the baseline: every finger closed (a fist round whatever is there)."""
 
@@ -117,8 +120,13 @@ def replay_actions(analysis: Any, task: TaskSpec) -> list[ReplayAction]:
         if source is None or target is None:  # as macro-ops: left out, not a failed fit
             continue
         grasp = robot_tcp(a.wrist)
-        k = int(np.argmin(np.abs(pre.t - a.interval.t_release)))
-        release = robot_tcp(pre.wrist[k])
+        t_put = a.t_contact_table or a.interval.t_release
+        window = (pre.t >= t_put - RELEASE_WINDOW_S) & (pre.t <= t_put)
+        if not window.any():
+            window = np.abs(pre.t - t_put) == np.min(np.abs(pre.t - t_put))
+        k = np.flatnonzero(window)[len(np.flatnonzero(window)) // 2]
+        wrist_put = np.concatenate([np.median(pre.wrist[window, :3], axis=0), pre.wrist[k, 3:]])
+        release = robot_tcp(wrist_put)
         end = a.t_contact_table or a.interval.t_release
         m = (pre.t >= a.interval.t_grasp) & (pre.t <= end)
         wrist = pre.wrist[m, :3]
