@@ -22,6 +22,7 @@ from lfd_bench.evaluation.success import evaluate_success
 from lfd_bench.geometry import Pose
 from lfd_bench.harness.trial import PERCEPTION, prepare, stream
 from lfd_bench.perception.localize import Perception, get_perception
+from lfd_bench.sim.render import scene_option
 from lfd_bench.sim.scene import Scene
 from lfd_bench.tasks import TaskSpec, get_task
 
@@ -230,7 +231,9 @@ class LfdTaskEnv(gymnasium.Env):
         if self._renderer is None:
             width, height = RENDER_SIZE
             self._renderer = mujoco.Renderer(self.scene.model, height=height, width=width)
-        self._renderer.update_scene(self.scene.data, camera=RENDER_CAMERA)
+        self._renderer.update_scene(
+            self.scene.data, camera=RENDER_CAMERA, scene_option=scene_option()
+        )
         return self._renderer.render()
 
     def close(self) -> None:

@@ -12,6 +12,7 @@ import mujoco
 
 from lfd_bench.harness.trial import TrialSpec, run_trial
 from lfd_bench.sim.executor import TRACE_HZ
+from lfd_bench.sim.render import scene_option
 
 VIDEO_SIZE = (640, 480)
 VIDEO_CAMERA = "front"
@@ -28,7 +29,7 @@ def write_video(spec: TrialSpec, path: Path) -> Path:
         nonlocal renderer
         if renderer is None:
             renderer = mujoco.Renderer(scene.model, VIDEO_SIZE[1], VIDEO_SIZE[0])
-        renderer.update_scene(scene.data, camera=VIDEO_CAMERA)
+        renderer.update_scene(scene.data, camera=VIDEO_CAMERA, scene_option=scene_option())
         writer.write(cv2.cvtColor(renderer.render(), cv2.COLOR_RGB2BGR))
 
     try:

@@ -39,7 +39,7 @@ from scipy.spatial import cKDTree
 
 from lfd_bench.geometry import Pose, quat_yaw, yaw_quat
 from lfd_bench.sim.geom_surface import body_geoms, placed_geom_cloud
-from lfd_bench.sim.render import with_renderer
+from lfd_bench.sim.render import scene_option, with_renderer
 
 MAX_DEPTH_RANGE = 3.0
 """Points farther than this (m) are dropped: pixels that see nothing come back at the far clip
@@ -79,7 +79,7 @@ def _render_depth(renderer: mujoco.Renderer, data: mujoco.MjData, camera: str | 
     was_segmentation = bool(getattr(renderer, "_segmentation_rendering", False))
     renderer.enable_depth_rendering()
     try:
-        renderer.update_scene(data, camera=camera)
+        renderer.update_scene(data, camera=camera, scene_option=scene_option())
         return renderer.render().copy()
     finally:
         if was_segmentation:

@@ -10,7 +10,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from lfd_bench.sim.render import with_renderer
+from lfd_bench.sim.render import scene_option, with_renderer
 
 # MuJoCo camera frame (x right, y up, looking along -z) -> OpenCV (x right, y down, z forward).
 _MJ_TO_CV = np.diag([1.0, -1.0, -1.0])
@@ -108,5 +108,5 @@ def render_rgb(
 
 
 def _render(renderer: mujoco.Renderer, data: mujoco.MjData, camera: str | int) -> np.ndarray:
-    renderer.update_scene(data, camera=camera)
+    renderer.update_scene(data, camera=camera, scene_option=scene_option())
     return renderer.render().copy()

@@ -10,6 +10,14 @@ import mujoco
 T = TypeVar("T")
 
 
+def scene_option() -> mujoco.MjvOption:
+    """What every image of the benchmark draws: MuJoCo's defaults without the rangefinder beams
+    (a laser scanner's beams are invisible to a camera; MuJoCo draws them as lines)."""
+    option = mujoco.MjvOption()
+    option.flags[mujoco.mjtVisFlag.mjVIS_RANGEFINDER] = False
+    return option
+
+
 def with_renderer(
     model: mujoco.MjModel,
     width: int,
