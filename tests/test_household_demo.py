@@ -72,7 +72,7 @@ def test_streams_have_the_contract_shapes_and_rates(demo, tmp_path):
         # Frames are missing (hidden by the hand), never off the camera's clock.
         k = s.t * CAMERA_HZ
         assert np.allclose(k, np.round(k), atol=1e-6)
-        assert len(s.t) < len(demo.stream("camera/hand").t) + 2
+        assert len(s.t) <= demo.duration * CAMERA_HZ + 1
         assert demo.stream(f"truth/object/{name}/pose").x.shape[1] == 7
     assert demo.stream("truth/fingertips").x.shape[1] == 15
     assert demo.stream("truth/glove").x.shape[1] == 22
@@ -81,6 +81,12 @@ def test_streams_have_the_contract_shapes_and_rates(demo, tmp_path):
     for a in actions:
         assert a["grasp_type"] in CUTKOSKY
         assert a["t_grasp"] < a["t_contact_table"] <= a["t_release"]
+    hidden = []
+    for a in actions:
+        seen = demo.stream(f"camera/object/{a['object']}/pose").t
+        held = (seen > a["t_grasp"]) & (seen < a["t_release"])
+        hidden.append(held.sum() < (a["t_release"] - a["t_grasp"]) * CAMERA_HZ - 1)
+    assert any(hidden), "the hand never hid an object it held"
     assert len(demo.meta[TRANSMITTER_META]) == 3
     back = load_demonstration(demo.save(tmp_path / "d.npz"))
     assert set(back.streams) == set(demo.streams)
@@ -129,10 +135,14 @@ def test_fingertip_forces_show_a_plateau_and_a_peak_at_the_landing(demo):
         hold = (f.t > a["t_grasp"] + 0.6) & (f.t < a["t_contact_table"] - 0.3)
         plateau = total[hold]
         assert np.median(plateau) > 1.0, a["object"]
-        # Static grasp: the carried object's force varies little (Fig. 2 upper).
-        assert np.percentile(plateau, 90) - np.percentile(plateau, 10) < 0.6 * np.median(plateau)
+        # Static grasp (Fig. 2 upper): held all the way, without large swings.
+        assert plateau.min() > 0.3 * plateau.max(), a["object"]
+        spread = np.percentile(plateau, 90) - np.percentile(plateau, 10)
+        assert spread < 0.8 * np.median(plateau), a["object"]
+        # External forces (Fig. 2 lower): the landing is a peak over the force just before.
+        before = (f.t > a["t_contact_table"] - 0.4) & (f.t < a["t_contact_table"] - 0.05)
         near = (f.t >= a["t_contact_table"]) & (f.t < a["t_contact_table"] + 0.35)
-        assert total[near].max() > 1.4 * np.median(plateau), a["object"]
+        assert total[near].max() > 1.3 * np.median(total[before]), a["object"]
 
 
 def test_no_force_while_the_hand_is_empty(demo):

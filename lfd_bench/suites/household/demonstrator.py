@@ -390,6 +390,13 @@ class _Person:
         # person walking with it; stopping half-way would double the accelerations).
         self.move(0.3 * action.transfer_s * (carry_h - self.wrist.pos[2]) / 0.2 + 0.05, up)
         self.move(action.transfer_s, self._jittered(over))
+        # Above the place the person looks again (the object may have shifted in the hand on
+        # the way, and the target may have moved) and aims the set-down anew.
+        in_hand = self.h.wrist(self.d).inverse() @ st.object_pose(action.object)
+        target = self._target(action)
+        wrist_place = Pose(target.copy(), yaw_quat(yaw)) @ in_hand.inverse()
+        press = Pose(wrist_place.pos - np.array([0.0, 0.0, PRESS_M]), wrist_place.quat)
+        self.move(0.4, Pose(np.array([*press.pos[:2], self.wrist.pos[2]]), press.quat))
         self.watch, self.touchdown = action.object, None
         self.reflex_gain = np.radians(REFLEX_DEG) * np.sign(g.closed - g.contact)
         self.move(LOWER_S, press)

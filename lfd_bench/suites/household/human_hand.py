@@ -488,13 +488,15 @@ class HandGrasp:
     @property
     def release(self) -> np.ndarray:
         """The hand that lets go: the grasping fingers straight (from the grasp they extend
-        away from the object), the thumb at its contact posture (its joints' axes are oblique,
-        :func:`_thumb`: swung open it would drag the object; the hand's retreat takes it off),
-        the other fingers as they were."""
+        away from the object); from above, the thumb stays at its contact posture (its joints'
+        axes are oblique, :func:`_thumb`: swung open it would drag the object; the hand's
+        retreat upwards takes it off), from the side it opens too (wrapped round the object it
+        would pull it over on the retreat); the fingers out of the grasp stay as they were."""
+        side = abs(self.approach[2]) < 0.5  # a wrap from the side: the thumb lets go too
         out = self.contact.copy()
         for i, name in enumerate(JOINTS):
             finger = name.split("_")[0]
-            if finger in self.fingers and finger != "thumb":
+            if finger in self.fingers and (finger != "thumb" or side):
                 out[i] = OPEN_HAND[i]
         return out
 
