@@ -97,6 +97,12 @@ REFLEX_S = 0.2
 """Duration of the triggered grip response (s; ibid., about 0.15-0.25 s)."""
 REFLEX_DEG = 12.0
 """How much further the grasping fingers' joints are driven during the response (deg)."""
+CLEAR_S = 0.5
+CLEAR_M = 0.12
+"""After letting go the hand rises this far (m) before it moves on: the next reach or the way
+back to rest does not sweep through what was just set down."""
+HELD_M = 0.05
+"""An object that moved more than this in the hand since the lift is taken as lost (m)."""
 REST_S = 1.0
 TAIL_S = 0.5
 RELAXED = hand.posture(
@@ -128,9 +134,7 @@ class Stage:
         m = self.model
         self.body = {n: m.body(f"{n}/body").id for n in self.objects}
         self.hand = HandAddresses(m)
-        self.object_geoms = {
-            n: np.flatnonzero(m.geom_bodyid == self.body[n]) for n in self.objects
-        }
+        self.object_geoms = {n: np.flatnonzero(m.geom_bodyid == self.body[n]) for n in self.objects}
 
     def object_pose(self, name: str) -> Pose:
         b = self.body[name]
@@ -391,12 +395,14 @@ class _Person:
         self.move(0.3 * action.transfer_s * (carry_h - self.wrist.pos[2]) / 0.2 + 0.05, up)
         self.move(action.transfer_s, self._jittered(over))
         # Above the place the person looks again (the object may have shifted in the hand on
-        # the way, and the target may have moved) and aims the set-down anew.
-        in_hand = self.h.wrist(self.d).inverse() @ st.object_pose(action.object)
-        target = self._target(action)
-        wrist_place = Pose(target.copy(), yaw_quat(yaw)) @ in_hand.inverse()
-        press = Pose(wrist_place.pos - np.array([0.0, 0.0, PRESS_M]), wrist_place.quat)
-        self.move(0.4, Pose(np.array([*press.pos[:2], self.wrist.pos[2]]), press.quat))
+        # the way, and the target may have moved) and aims the set-down anew, unless it is no
+        # longer in the hand (dropped on the way: the hand just sets down empty).
+        in_hand_now = self.h.wrist(self.d).inverse() @ st.object_pose(action.object)
+        if np.linalg.norm(in_hand_now.pos - in_hand.pos) < HELD_M:
+            target = self._target(action)
+            wrist_place = Pose(target.copy(), yaw_quat(yaw)) @ in_hand_now.inverse()
+            press = Pose(wrist_place.pos - np.array([0.0, 0.0, PRESS_M]), wrist_place.quat)
+            self.move(0.4, Pose(np.array([*press.pos[:2], self.wrist.pos[2]]), press.quat))
         self.watch, self.touchdown = action.object, None
         self.reflex_gain = np.radians(REFLEX_DEG) * np.sign(g.closed - g.contact)
         self.move(LOWER_S, press)
@@ -405,8 +411,12 @@ class _Person:
         t_release = float(self.d.time)
         self.move(OPEN_S, q=g.release)
         retreat_dir = approach if g.approach[2] == 0 else np.array([0.0, 0.0, -1.0])
-        retreat = Pose(self.wrist.pos - 0.08 * retreat_dir + np.array([0, 0, 0.03]), self.wrist.quat)
+        retreat = Pose(
+            self.wrist.pos - 0.08 * retreat_dir + np.array([0, 0, 0.03]), self.wrist.quat
+        )
         self.move(RETREAT_S, retreat)
+        # Clear of what was just set down before going anywhere else.
+        self.move(CLEAR_S, Pose(self.wrist.pos + np.array([0.0, 0.0, CLEAR_M]), self.wrist.quat))
         return {
             "object": action.object,
             "grasp_type": action.grasp,
@@ -476,7 +486,13 @@ def measure(perf: Performance, script: GloveScript, seed: int) -> dict[str, Stre
     for i, (name, poses) in enumerate(log.objects.items()):
         arr = np.asarray(poses)
         to, xo = sensors.camera_object(
-            t, arr, hand_points, tc, camera, look, np.random.default_rng([seed, SENSOR_STREAM, 100 + i])
+            t,
+            arr,
+            hand_points,
+            tc,
+            camera,
+            look,
+            np.random.default_rng([seed, SENSOR_STREAM, 100 + i]),
         )
         if len(to) >= 2:
             streams[f"camera/object/{name}/pose"] = Stream(to, xo)
@@ -491,7 +507,9 @@ def measure(perf: Performance, script: GloveScript, seed: int) -> dict[str, Stre
     return streams
 
 
-def placed(stage: Stage, action: dict[str, Any], tol_m: float = 0.03, tilt_deg: float = 10.0) -> bool:
+def placed(
+    stage: Stage, action: dict[str, Any], tol_m: float = 0.03, tilt_deg: float = 10.0
+) -> bool:
     """Whether an object ended within ``tol_m`` of its target and upright (the person's own
     check; the task's predicates judge the trial)."""
     pose = stage.object_pose(action["object"])

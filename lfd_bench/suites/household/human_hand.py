@@ -157,8 +157,22 @@ def _finger(name: str) -> tuple[Joint, ...]:
         base = (0.0, 0.0, 0.0)
     joints += [
         Joint(f"{name}_mcp", base, (0.0, 1.0, 0.0), (-20.0, 90.0), length=prox, radius=r),
-        Joint(f"{name}_pip", (0.0, 0.0, prox), (0.0, 1.0, 0.0), (0.0, 100.0), length=mid, radius=r * 0.95),
-        Joint(f"{name}_dip", (0.0, 0.0, mid), (0.0, 1.0, 0.0), (0.0, 80.0), length=dist, radius=r * 0.9),
+        Joint(
+            f"{name}_pip",
+            (0.0, 0.0, prox),
+            (0.0, 1.0, 0.0),
+            (0.0, 100.0),
+            length=mid,
+            radius=r * 0.95,
+        ),
+        Joint(
+            f"{name}_dip",
+            (0.0, 0.0, mid),
+            (0.0, 1.0, 0.0),
+            (0.0, 80.0),
+            length=dist,
+            radius=r * 0.9,
+        ),
     ]
     return tuple(joints)
 
@@ -179,7 +193,8 @@ def _thumb() -> tuple[Joint, ...]:
         Joint("thumb_cmc_rot", (0.0, 0.0, 0.0), (0.0, 0.0, 1.0), (-30.0, 30.0), length=meta,
               radius=r * 1.25),
         Joint("thumb_mcp", (0.0, 0.0, meta), (1.0, 0.0, 0.0), (-10.0, 60.0), length=prox, radius=r),
-        Joint("thumb_ip", (0.0, 0.0, prox), (1.0, 0.0, 0.0), (-10.0, 80.0), length=dist, radius=r * 0.95),
+        Joint("thumb_ip", (0.0, 0.0, prox), (1.0, 0.0, 0.0), (-10.0, 80.0), length=dist,
+              radius=r * 0.95),
     )  # fmt: skip
 
 
@@ -355,8 +370,8 @@ def add_hand(arena: mjcf.RootElement, park: tuple[float, float, float] = (0.0, 0
             parent = parent.add("body", name=body_name(joint.name), pos=joint.pos, quat=joint.quat)
             parent.add(
                 "joint", name=body_name(joint.name), axis=joint.axis,
-                range=joint.range_deg if in_degrees else np.radians(joint.range_deg), limited=True, damping=FINGER_KV,
-                armature=0.0005,
+                range=joint.range_deg if in_degrees else np.radians(joint.range_deg),
+                limited=True, damping=FINGER_KV, armature=0.0005,
             )  # fmt: skip
             if joint.radius > 0:
                 parent.add(
@@ -460,7 +475,9 @@ def posture(**deg: float) -> np.ndarray:
     return q
 
 
-OPEN_HAND = posture(thumb_cmc_flex=-15.0, **{f"{f}_mcp": 10.0 for f in ("index", "middle", "ring", "little")})
+OPEN_HAND = posture(
+    thumb_cmc_flex=-15.0, **{f"{f}_mcp": 10.0 for f in ("index", "middle", "ring", "little")}
+)
 """The open hand: fingers nearly straight, the thumb abducted radially in the palm's plane."""
 CURLED = {f"{f}_{j}": v for f in FINGERS[1:] for j, v in (("mcp", 90), ("pip", 100), ("dip", 70))}
 """A finger that takes no part in a grasp, curled into the palm (degrees)."""
@@ -530,8 +547,10 @@ _TOP_AXES = np.column_stack([[0, 0, -1.0], [0, 1.0, 0], [1.0, 0, 0]])
 
 
 WRAP_AXIS = (-0.007, -0.02, 0.045)
-"""Where a wrapped object's axis lies in the wrist frame (m): its surface 7 mm into the palm (the palm presses against it, the weld yields),
-centred across the palm and over the distal metacarpals, under the proximal phalanges."""
+"""Where a wrapped object's axis lies in the wrist frame (m): its surface 7 mm into the palm (the
+palm presses against it and the arm's weld yields, as a hand closing on a glass pushes its palm
+against it), a little ulnar of the palm's middle, under the proximal phalanges. Tuned in the
+simulation over +-1 cm errors of where the hand ends up (6 of 7 offsets hold the glass)."""
 
 
 def _wrap(
@@ -544,8 +563,10 @@ def _wrap(
     grip_h = min(0.045, 0.45 * height) if grip is None else grip
     wrist = Pose(np.array([0.0, 0.0, grip_h]) - _SIDE_AXES @ axis, _mat_quat(_SIDE_AXES))
     spread_y = {"index": 0.6, "middle": 0.0, "ring": -0.6, "little": -1.2}
-    base = posture(thumb_cmc_flex=-15.0, **{f"{f}_{j}": v for f in FINGERS[1:]
-                                          for j, v in (("mcp", 45), ("pip", 50), ("dip", 25))})
+    base = posture(
+        thumb_cmc_flex=-15.0,
+        **{f"{f}_{j}": v for f in FINGERS[1:] for j, v in (("mcp", 45), ("pip", 50), ("dip", 25))},
+    )
 
     def targets(inset: float) -> dict[str, np.ndarray]:
         rr = radius - inset
