@@ -217,22 +217,33 @@ def test_transfer_is_chunked_by_direction_and_speed():
 # is tested apart from the analysis).
 # ------------------------------------------------------------------------------------------------
 
-SIDE = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]])
-"""Hand axes (columns x, y, z) in the object's frame for a grasp from the object's -y side:
-the tool axis along +y, F3 across, the palm level (a prismatic wrap of an upright glass)."""
-
-
 def _glass_action():
-    from lfd_bench.suites.household import room
-    from lfd_bench.suites.household.learner.learner import PickPlace
+    """The glass's grasp as the robot's hand is meant to hold it (robot.py's ``OBJECT_GRASPS``:
+    a prismatic grasp from above), standing in for the mapped one, put down at its place in
+    the setting."""
+    import mujoco
 
+    from lfd_bench.suites.household import robot, room
+    from lfd_bench.suites.household.learner.learner import PickPlace, _arm_planner
+
+    planner = _arm_planner("albert")
+    data = mujoco.MjData(planner.model)
+    mujoco.mj_kinematics(planner.model, data)
+
+    def site(name):
+        i = planner.model.site(name).id
+        return Pose.from_matrix(data.site_xmat[i].reshape(3, 3), data.site_xpos[i])
+
+    flange_to_tcp = site("albert/attachment_site").inverse() @ site("albert/hand/pinch")
+    spec = robot.OBJECT_GRASPS["hh_glass"]
+    flange = robot.top_grasp_pose("prismatic", np.zeros(3), spec.size, spec.closing_yaw)
+    tcp = flange @ flange_to_tcp
     table = room.table_pose(None)
     target = room.place_setting(table)["glass"]
     local = table.inverse().transform_point(np.array([*target, 0.0]))
     return PickPlace(
-        "glass", "medium_wrap", "prismatic", Pose(np.array([0.0, 0.0, 0.06]), mat_to_quat(SIDE)),
-        np.array([0.0, 1.0, 0.0]), "table",
-        Pose(np.array([local[0], local[1], 0.0]), np.array([0.0, 0.0, 0.0, 1.0])),
+        "glass", "medium_wrap", "prismatic", tcp, np.array([0.0, 0.0, -1.0]), "table",
+        Pose(np.array([local[0], local[1], 0.0]), np.array([1.0, 0.0, 0.0, 0.0])),
     )  # fmt: skip
 
 

@@ -40,11 +40,13 @@ from lfd_bench.geometry import Pose
 from lfd_bench.planning.cartesian import CartesianPlanner
 from lfd_bench.planning.plan import ArmSegment, GuardedSegment, HandSegment
 
-APPROACH_FORCE_N = 3.0
+APPROACH_FORCE_N = 1.5
 """Force (N) pushing the hand back along its approach that ends an approach: a touch, not a
-shove. A cup of 0.2-0.3 kg on a wooden table slides under about μ m g ≈ 1-3 N sideways and tips
-from a push near its rim at about as much; the arm's own acceleration at approach speed shakes the
-reading by well under a newton (the hand's ~1.2 kg at ≤ 0.2 m/s²)."""
+shove. The crockery's "broken" limit is 6 times an item's weight (lay-table-v1: 13 N for a
+0.22 kg glass), and a stiff arm adds newtons per millimetre pressed on after the threshold, so
+the threshold is low; the arm's own acceleration at the slow contact speed moves the reading
+by a few tenths of a newton (the hand's ~1.2 kg at ≤ 0.2 m/s²). At 3 N a glass was pressed
+into the counter with 19-35 N."""
 PLACE_FORCE_N = 1.0
 """Force (N) the table pushes up on the carried object that ends a put-down: under half the
 lightest item's weight (the glass and the cup, 0.22 kg: 2.2 N), since a held object that slips
@@ -53,6 +55,17 @@ pressed on through the whole overshoot)."""
 APPROACH_SPEED_M_S = 0.05
 """TCP speed (m/s) of guarded moves: slow enough that the servos stop within a few millimetres of
 the contact (the guard is checked every physics step; the arm's momentum at 5 cm/s is small)."""
+CONTACT_ZONE_M = 0.04
+"""The last stretch (m) of a guarded move, where contact is expected (the grasp or put-down
+pose, perception's and the localisation's errors, the overshoot), is made at
+:data:`CONTACT_SPEED_M_S`; the rest at the move's own speed."""
+CONTACT_SPEED_M_S = 0.015
+"""TCP speed (m/s) into contact: the arm is stiff, so the force builds by tens of newtons per
+centimetre pressed; at 1.5 cm/s the guard's 10 ms debounce presses on by 0.15 mm (at 5 cm/s
+a glass was pressed into the counter with 27-35 N, over 6 times its weight)."""
+PLACE_SPEED_M_S = 0.02
+"""TCP speed (m/s) of the guarded put-down: slower than the approach, since the load lands with
+the arm's stiffness behind it until the guard stops it (35 N on a glass at 5 cm/s)."""
 MOVE_SPEED_M_S = 0.15
 """TCP speed (m/s) of free Cartesian moves (retracts, transfer chunks)."""
 CART_ACCEL_M_S2 = 0.2
@@ -63,8 +76,17 @@ Barrett's BH8-282 manual, approx.)."""
 PLACE_OVERSHOOT_M = 0.03
 """How far below the demonstrated put-down height a guarded lowering may go if it feels nothing:
 perception's and the localisation's height error, with margin."""
-APPROACH_OVERSHOOT_M = 0.015
+APPROACH_OVERSHOOT_M = 0.01
 """How far past the mapped grasp pose a guarded approach may go if it feels nothing."""
+SETTLE_S = 0.4
+"""Seconds the arm holds still before a guarded move (its servos' ringing dies out in ~0.2 s)."""
+APPROACH_DEBOUNCE_S = 0.03
+"""How long an approach's force condition must hold (the executor's default): the arm is stiff,
+so every millisecond pressing on costs newtons (30 ms pressed a glass into the counter with
+35 N)."""
+PLACE_DEBOUNCE_S = 0.03
+"""... and a put-down's: longer, so a knock of the load in the fingers does not end it early;
+the put-down is slow (:data:`PLACE_SPEED_M_S`), so 30 ms presses on by 0.6 mm."""
 CHUNK_TURN_DEG = 20.0
 """Largest change of direction (deg) within one transfer chunk."""
 CHUNK_SPEED_RATIO = 2.0
@@ -138,15 +160,34 @@ class ArmMotion:
         return ArmSegment(name, t, self.full(path))
 
     def guarded(self, name: str, q_arm: np.ndarray, start: Pose, goal: Pose, push: np.ndarray,
-                threshold: float) -> GuardedSegment:  # fmt: skip
+                threshold: float, speed: float = APPROACH_SPEED_M_S,
+                debounce: float = APPROACH_DEBOUNCE_S) -> GuardedSegment:  # fmt: skip
         """A slow straight TCP move that stops when the force on the hand along ``push`` (world,
         unit) passes ``threshold`` newtons."""
-        path = self.planner.straight_line(start, goal, q_arm, spacing=0.005)
-        t, path = self.timed(path, APPROACH_SPEED_M_S)
+        dist = float(np.linalg.norm(np.asarray(goal.pos) - np.asarray(start.pos)))
+        if dist > CONTACT_ZONE_M + 0.01:  # at speed to the contact zone, then slowly into it
+            u = 1.0 - CONTACT_ZONE_M / dist
+            mid = Pose(np.asarray(start.pos) + u * (np.asarray(goal.pos) - start.pos), goal.quat)
+            far = self.planner.straight_line(start, mid, q_arm, spacing=0.005)
+            near = self.planner.straight_line(mid, goal, far[-1], spacing=0.005)
+            t1, p1 = self.timed(far, speed)
+            t2, p2 = self.timed(near, CONTACT_SPEED_M_S)
+            t, path = np.concatenate([t1, t1[-1] + t2[1:]]), np.vstack([p1, p2[1:]])
+        else:
+            path = self.planner.straight_line(start, goal, q_arm, spacing=0.005)
+            t, path = self.timed(path, min(speed, CONTACT_SPEED_M_S))
         push = np.asarray(push, dtype=float)
         push = push / np.linalg.norm(push)
         return GuardedSegment(name, t, self.full(path), self.sensor, tuple(push.tolist()),
-                              threshold)  # fmt: skip
+                              threshold, debounce_s=debounce)  # fmt: skip
+
+
+def settle(motion: ArmMotion, q_arm: np.ndarray, name: str = "settle") -> ArmSegment:
+    """Hold the arm still for :data:`SETTLE_S` before a guarded move: the move's force reference
+    is the wrist reading at its start, and an arm still ringing from the move before shifts
+    that reading by more than a put-down's threshold (a glass was let go 5 cm above the table)."""
+    q = motion.full(np.vstack([q_arm, q_arm]))
+    return ArmSegment(name, np.array([0.0, SETTLE_S]), q)
 
 
 def approach_direction(pre: Pose, grasp: Pose) -> np.ndarray:
@@ -190,7 +231,8 @@ def place(motion: ArmMotion, q_arm: np.ndarray, above: Pose, put_down: Pose) -> 
     """Place rule: lower from ``above`` towards (a little below) ``put_down`` until the table
     pushes up by :data:`PLACE_FORCE_N`."""
     low = Pose(np.asarray(put_down.pos) - (0.0, 0.0, PLACE_OVERSHOOT_M), put_down.quat)
-    return motion.guarded("place", q_arm, above, low, np.array([0.0, 0.0, 1.0]), PLACE_FORCE_N)
+    return motion.guarded("place", q_arm, above, low, np.array([0.0, 0.0, 1.0]), PLACE_FORCE_N,
+                          PLACE_SPEED_M_S, PLACE_DEBOUNCE_S)  # fmt: skip
 
 
 # ------------------------------------------------------------------------------------------------

@@ -847,6 +847,7 @@ def pick(tp: TrialPlanner, action: PickPlace, obj: Pose, yaw_symmetry: int = 1) 
     tp.hand(HandSegment("pre-shape", pre_posture(tp.robot, action.posture), rules.GRASP_S))
     tp.joint_move("to pre-grasp", q_pre)
     motion = tp.motion()
+    tp._add(rules.settle(motion, tp.q_arm))
     tp._add(rules.approach(motion, tp.q_arm, pre, grasp))
     # The approach may have stopped short: the executor shifts the next segment to start where
     # the arm really is.
@@ -904,6 +905,7 @@ def place(tp: TrialPlanner, action: PickPlace, grasp_in_object: Pose, yaw_symmet
         tp._add(motion.line(f"transfer {i + 1}", tp.q_arm, start, point, speed))
         start = point
     if guarded:
+        tp._add(rules.settle(motion, tp.q_arm))
         tp._add(rules.place(motion, tp.q_arm, above, hand))
     else:
         tp._add(motion.line("put down", tp.q_arm, above, hand))
