@@ -101,7 +101,11 @@ def test_the_same_seed_gives_the_same_demonstration_another_differs(short_demos)
 
 
 NOT_YET = pytest.mark.xfail(
-    reason="the hand does not yet carry it to its place reliably (see the demonstrator's report)",
+    reason=(
+        "not yet carried reliably: a pinch of a flat rim from above has its couple the wrong way"
+        " round for the weight (plate 0/4 seeds), and a 15 cm saucer is at the hand's span limit"
+        " (thumb and index at their joint limits; saucer placed on 2 of seeds 0-3)"
+    ),
     strict=False,
 )
 

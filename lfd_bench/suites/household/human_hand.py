@@ -522,9 +522,12 @@ SQUEEZE_DEG = 18.0
 """How far past the contact posture the closing target flexes each joint of the grasping
 fingers (deg): with :data:`FINGER_KP` a few newtons per fingertip, a holding grip (Westling and
 Johansson 1984, Exp. Brain Res. 53: grip forces of 2-8 N for objects of 200-400 g)."""
-TRIPOD_SQUEEZE_DEG = 25.0
-"""The tripod on a flat saucer squeezes harder: three fingertips on a low rim, its weight far
-from any of them (tuned in the simulation: at 18 deg the saucer slipped out during the carry)."""
+PINCH_PRESS_M = {"tripod": 0.015, "thumb_index": 0.015}
+"""Precision pinches close on a solved target (:func:`_press`), each pad this far (m) past its
+contact point straight towards the pinch's centre, level: flexing every joint by a fixed angle
+(:func:`_squeeze`) curls a fingertip down and in, 5 cm past a saucer's rim, so a pad that met
+the rim's edge rode over it into the well and its force faded, and it swung the thumb sideways
+(2.6 cm) or, at a plate's rim, away from the plate, instead of against the object."""
 _FLEXORS = ("_mcp", "_pip", "_dip", "_ip", "thumb_cmc_abd", "thumb_cmc_flex")
 
 
@@ -538,6 +541,21 @@ def _squeeze(contact: np.ndarray, fingers: tuple[str, ...], deg: float | None = 
         if name.split("_")[0] in fingers and any(name.endswith(k) or name == k for k in _FLEXORS):
             out[i] += np.radians(deg)
     return np.clip(out, lo, hi)
+
+
+def _press(
+    contact: np.ndarray, fingers: tuple[str, ...], centre: np.ndarray, depth: float
+) -> np.ndarray:
+    """The closing target of a pinch from above: each grasping fingertip ``depth`` (m) past its
+    contact point towards ``centre`` (wrist frame), in the plane of the pinch (the wrist's y-z,
+    level in a grasp from above): blocked by the object, the servos' error is the grip force."""
+    tips = fingertips_local(contact)
+    goal = {}
+    for f in fingers:
+        tip = tips[FINGERS.index(f)]
+        inward = np.array([0.0, centre[1] - tip[1], centre[2] - tip[2]])
+        goal[f] = tip + depth * inward / max(float(np.linalg.norm(inward)), 1e-9)
+    return solve_posture(goal, contact)
 
 
 _SIDE_AXES = np.column_stack([[1.0, 0, 0], [0, 0, 1.0], [0, -1.0, 0]])
@@ -627,7 +645,10 @@ def _top(
     zero = np.zeros(3)
     # The pad centres sit 4 mm inside the skin (:func:`_pad`): at contact they are that far out.
     contact, centre = solve_centred(targets(width / 2 + 0.004, zero), base, centre)
-    closed = _squeeze(contact, fingers, TRIPOD_SQUEEZE_DEG if grasp_type == "tripod" else None)
+    if grasp_type in PINCH_PRESS_M:
+        closed = _press(contact, fingers, centre, PINCH_PRESS_M[grasp_type])
+    else:
+        closed = _squeeze(contact, fingers)
     preshape = solve_posture(targets(width / 2 + 0.03, centre), contact)
     point = np.array([-reach, 0.0, grip_height])
     wrist = Pose(point - _TOP_AXES @ centre, _mat_quat(_TOP_AXES))
