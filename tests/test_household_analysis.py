@@ -313,6 +313,12 @@ def test_power_grasp_puts_the_robot_palm_at_the_fixed_transform() -> None:
     assert m.power and m.posture == "prismatic"
     assert np.allclose(m.hand_pose[:3], palm[:3])
     assert np.allclose(quat_to_mat(m.hand_pose[3:]), quat_to_mat(palm[3:]) @ POWER_PALM_AXES)
+    # a wrap holds its object across the palm along the radial axis: the Barrett closes F3
+    # against F1/F2 in the plane the person's fingers curl in (robot +y distal), round the
+    # object (robot x radial), not above and below it
+    human, robot_r = quat_to_mat(palm[3:]), quat_to_mat(m.hand_pose[3:])
+    assert np.allclose(robot_r[:, 0], human[:, 1]) and np.allclose(robot_r[:, 1], human[:, 2])
+    assert np.allclose(robot_r[:, 2], human[:, 0])
     back = MappedGrasp.from_dict(m.to_dict())
     assert back.to_dict() == m.to_dict()
     with pytest.raises(ValueError, match="malformed mapped grasp"):

@@ -395,3 +395,35 @@ def test_the_rooms_laser_map_is_what_the_robots_laser_sees():
     assert keep.sum() >= 50
     d = _distances(scan.points(base)[keep], segments, _origins(scan, base)[keep])
     assert np.median(d) < 0.002 and np.quantile(d, 0.9) < 0.01
+
+
+def test_a_prismatic_grasp_is_centred_on_the_objects_axis_across_its_approach() -> None:
+    """The person's palm sits off the glass's axis; the Barrett's straight fingers clear an
+    8 cm glass only when centred on it: the sideways offset goes, depth and height stay."""
+    from lfd_bench.suites.household.learner.learner import centred_on_axis
+
+    q = np.array([0.7, 0.0, 0.0, 0.7]) / np.linalg.norm([0.7, 0.0, 0.0, 0.7])
+    side = centred_on_axis(Pose(np.array([-0.023, 0.071, 0.061]), q), np.array([0.0, 1.0, 0.0]))
+    assert np.allclose(side.pos, [0.0, 0.071, 0.061]) and np.allclose(side.quat, q)
+    slanted = centred_on_axis(Pose(np.array([0.02, 0.05, 0.06]), q), np.array([1.0, 1.0, 0.1]))
+    assert np.allclose(slanted.pos, [0.035, 0.035, 0.06])
+    above = centred_on_axis(Pose(np.array([0.01, -0.02, 0.12]), q), np.array([0.1, 0.0, -1.0]))
+    assert np.allclose(above.pos, [0.0, 0.0, 0.12])
+
+
+def test_an_object_the_demonstration_left_where_it_stood_is_left_out() -> None:
+    """A supervisor may name an object the camera saw stay put (a grasp that never carried it):
+    it is reported, not planned (seed 7: a plate 'put back' on the counter, hit with 60 N)."""
+    from types import SimpleNamespace as NS
+
+    from lfd_bench.suites.household.learner.learner import actions_from
+    from lfd_bench.tasks import get_task
+
+    still = np.array([0.15, 1.70, 0.90, 1.0, 0.0, 0.0, 0.0])
+    act = NS(obj="plate", mapped=NS(hand_pose_object=np.array([0, 0, 0, 1.0, 0, 0, 0])),
+             pose_before=still, pose_after=still + [0.002, 0.002, 0, 0, 0, 0, 0],
+             interval=NS(t_grasp=2.7), support_before="counter",
+             support_after="counter")  # fmt: skip
+    skipped: list[str] = []
+    out = actions_from(NS(pre=None, actions=[act]), get_task("household/lay-table-v1"), skipped)
+    assert out == [] and skipped == ["plate: not moved by the demonstration (0.3 cm)"]

@@ -47,12 +47,19 @@ from lfd_bench.geometry import Pose, quat_to_mat
 from lfd_bench.suites.household.learner.grasp_types import PROTOTYPES, contact_pattern
 from lfd_bench.suites.household.streams import CIRCULAR, FINGERS, POWER
 
-POWER_PALM_AXES = np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])
+POWER_PALM_AXES = np.array([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
 """Robot palm axes (columns x, y, z) in the human palm frame for power grasps: the robot's z
-(out of its palm) is the human palm's normal (x, palmar), its +y (towards F3, the opposing
-finger) the human's radial side (towards the thumb, which opposes in a wrap), x = y cross z
-(proximal). The origins coincide: the robot palm's centre goes where the demonstrated palm's
-centre was."""
+(out of its palm) is the human palm's normal (x, palmar); its x the human's radial axis (y),
+the axis of the handle or glass a power grip holds across the palm (Napier 1956: the object
+lies obliquely across the palm, thumb side to little-finger side); its +y (towards F3) the
+human's distal axis (z), so the Barrett's closing plane (its y-z plane: F3 against F1/F2) is
+the plane the person's fingers curl in, round the object and not along it. The origins
+coincide: the robot palm's centre goes where the demonstrated palm's centre was.
+
+(Until 2026-12 robot +y was the human radial axis: a side wrap of the glass, radial axis up
+along the glass, put the Barrett's F1 below the palm and F3 above it, and the straight
+pre-shaped F1 struck the glass's front 12 cm before the grasp pose, 13.6 N at the touch and
+19 N pushing it 8 cm along the counter; seed 7.)"""
 
 PRECISION_POSTURE = {2: "precision", 3: "tripod"}
 """Barrett closing posture by number of virtual fingers for precision grasps (robot.py names)."""

@@ -53,6 +53,7 @@ from lfd_bench.planning.rrt import rrt_connect
 from lfd_bench.sim.placement import fixture_key
 from lfd_bench.sim.robots import RobotSpec
 from lfd_bench.suites.household.learner import force_rules as rules
+from lfd_bench.suites.household.learner.analysis import MOVED_M
 from lfd_bench.suites.household.learner.localization import (
     MapRect,
     compose2,
@@ -1084,6 +1085,35 @@ def demo_approach(pre: Any, a: Any, tcp: Pose, obj: Pose) -> np.ndarray:
     return tcp.rotation[:, 2]
 
 
+CENTRE_VERTICAL_COS = 0.7
+"""An approach whose direction is within 45 deg of the vertical comes from above (then the whole
+horizontal offset of a power grasp is taken out, not only the sideways one)."""
+
+
+def centred_on_axis(tcp: Pose, approach: np.ndarray) -> Pose:
+    """A prismatic power grasp's TCP (in the object's frame, z up its axis) moved onto the
+    object's axis across the approach: the depth along the approach and the height are kept,
+    the sideways offset is taken out (from above: all of the horizontal offset).
+
+    The person's palm centre sits off the axis of what it wraps (the thumb side of a hand is
+    thicker, the fingers curl unevenly); the Barrett's straight pre-shaped fingers stand about
+    8.6 cm apart across its closing plane and clear an 8 cm glass only when centred on it: the
+    demonstrated 2.3 cm sideways offset put F3's tip onto the glass 7 cm before the grasp pose
+    (seed 7, 20 N, the glass shoved 5 cm along the counter). The robot's hand closes
+    symmetrically about its tool axis, so the axis through the object's is its centred grasp
+    (our addition; the paper maps the palm with a fixed transform, §4)."""
+    p = np.asarray(tcp.pos, dtype=float).copy()
+    a = np.asarray(approach, dtype=float)
+    a_h = np.array([a[0], a[1], 0.0])
+    n = float(np.linalg.norm(a_h))
+    if n < 1e-9 or abs(a[2]) / float(np.linalg.norm(a)) > CENTRE_VERTICAL_COS:
+        p[:2] = 0.0
+    else:
+        u = a_h / n
+        p[:2] = float(p[:2] @ u[:2]) * u[:2]
+    return Pose(p, tcp.quat)
+
+
 def actions_from(analysis: Any, task: TaskSpec, skipped: list[str] | None = None
                  ) -> list[PickPlace]:  # fmt: skip
     """One :class:`PickPlace` per analysed action with an object, a mapped grasp and a support
@@ -1101,6 +1131,16 @@ def actions_from(analysis: Any, task: TaskSpec, skipped: list[str] | None = None
         if a.pose_after is None:
             skipped.append(f"{a.obj}: not seen after its release")
             continue
+        if a.pose_before is not None:
+            # A supervisor may name an object the camera saw stay put (the person's hand closed
+            # on it and let go, but never carried it): nothing was demonstrated to copy, and
+            # re-enacting a put-back where it stood has only risk (a rim grasp that does not
+            # hold drops it; seed 7: a plate hit with 60 N).
+            moved = float(np.linalg.norm(np.asarray(a.pose_after)[:3]
+                                         - np.asarray(a.pose_before)[:3]))  # fmt: skip
+            if moved <= MOVED_M:
+                skipped.append(f"{a.obj}: not moved by the demonstration ({100 * moved:.1f} cm)")
+                continue
         hand = Pose.from_array(np.asarray(a.mapped.hand_pose_object, dtype=float))
         tcp = hand @ tcp_in_palm(task.robot) if a.mapped.power else hand
         frame = _support_frame(a.support_after, table, placed)
@@ -1110,6 +1150,9 @@ def actions_from(analysis: Any, task: TaskSpec, skipped: list[str] | None = None
         after = Pose.from_array(np.asarray(a.pose_after, dtype=float))
         before = Pose.from_array(np.asarray(a.pose_before if a.pose_before is not None
                                             else a.pose_after, dtype=float))  # fmt: skip
+        approach = demo_approach(pre, a, tcp, before)
+        if a.mapped.power and a.mapped.posture == "prismatic":  # (circular: the circle site)
+            tcp = centred_on_axis(tcp, approach)
         end = a.t_contact_table or a.interval.t_release
         m = (pre.t >= a.interval.t_grasp) & (pre.t <= end)
         wrist = pre.wrist[m, :3]
@@ -1119,7 +1162,7 @@ def actions_from(analysis: Any, task: TaskSpec, skipped: list[str] | None = None
         )
         out.append(PickPlace(
             object=a.obj, grasp_type=a.grasp_type, posture=a.mapped.posture,
-            grasp_in_object=tcp, approach_in_object=demo_approach(pre, a, tcp, before),
+            grasp_in_object=tcp, approach_in_object=approach,
             target=a.support_after, place_in_support=frame.inverse() @ after,
             transfer=transfer,
         ))  # fmt: skip
