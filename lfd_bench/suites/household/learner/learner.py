@@ -816,6 +816,18 @@ def _about_z(angle: float) -> np.ndarray:
     return yaw_quat(angle)
 
 
+def pre_grasp_distance(rel: Pose, approach: np.ndarray) -> float:
+    """How far back along the approach the pre-grasp stands from the grasp (m): PRE_GRASP_M,
+    plus however far the grasp's TCP goes past the object's origin along the approach. A side
+    wrap's TCP (the pinch point, 10 cm out from the palm) ends 7 cm past the glass's axis; 12 cm
+    back from there the straight pre-shaped fingertips, 2 cm past the TCP, stood inside the
+    glass's wall, and the move to the pre-grasp clipped its rim with F3 (127 N, seed 7 with 5 mm
+    perception noise)."""
+    a = np.asarray(approach, dtype=float)
+    depth = float(np.asarray(rel.pos, dtype=float) @ (a / np.linalg.norm(a)))
+    return PRE_GRASP_M + max(0.0, depth)
+
+
 def backed_off(hand: Pose, back: float, up: float) -> Pose:
     """The hand moved back along its approach (its z axis) by ``back`` and raised until it is
     ``up`` above where it was (a hand that came from above is raised by the back-off itself)."""
@@ -834,7 +846,7 @@ def pick(tp: TrialPlanner, action: PickPlace, obj: Pose, yaw_symmetry: int = 1) 
     for rel, approach in grasp_variants(action, yaw_symmetry):
         grasp = obj @ rel
         a = obj.rotation @ approach
-        pre = Pose(grasp.pos - a * PRE_GRASP_M, grasp.quat)
+        pre = Pose(grasp.pos - a * pre_grasp_distance(rel, approach), grasp.quat)
         lift = backed_off(grasp, LIFT_BACK_M, LIFT_UP_M)
         try:
             base, (q_pre, _q_grasp, _q_lift) = tp.base_for(support, (pre, grasp, lift), tp.tuck,
