@@ -18,6 +18,7 @@ import numpy as np
 from lfd_bench.harness.results import TrialResult
 from lfd_bench.harness.trial import TrialSpec, run_trial
 from lfd_bench.sim.executor import TRACE_HZ
+from lfd_bench.sim.render import scene_option
 from lfd_bench.sim.scene import scene_for
 
 VIDEO_SIZE = (640, 480)
@@ -60,7 +61,7 @@ def write_video(spec: TrialSpec, path: Path) -> tuple[Path, TrialResult]:
         nonlocal renderer
         if renderer is None:
             renderer = mujoco.Renderer(scene.model, VIDEO_SIZE[1], VIDEO_SIZE[0])
-        renderer.update_scene(scene.data, camera=VIDEO_CAMERA)
+        renderer.update_scene(scene.data, camera=VIDEO_CAMERA, scene_option=scene_option())
         return renderer.render()
 
     def frame(scene) -> None:

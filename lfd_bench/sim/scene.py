@@ -23,7 +23,7 @@ from lfd_bench.exceptions import UnknownNameError
 from lfd_bench.geometry import Pose, yaw_quat
 from lfd_bench.sim.bodies import prefixed_root, subtree_mask
 from lfd_bench.sim.markers import add_marker
-from lfd_bench.sim.placement import particle_lattice
+from lfd_bench.sim.placement import BASE_KEY, fixture_key, particle_lattice
 from lfd_bench.sim.robots import RobotSpec, get_robot
 from lfd_bench.sim.servo import IntegralAction
 from lfd_bench.tasks import ObjectSpec, TaskSpec
@@ -91,9 +91,10 @@ def attach_robot(arena: mjcf.RootElement, robot: RobotSpec) -> None:
         for joint in robot.base.joints:
             kind, axis = axes[joint]
             element = frame.add("joint", name=joint, type=kind, axis=axis)
+            kp, kv = robot.base.gains(joint)
             arena.actuator.add(
-                "position", name=f"{robot.prefix}_{joint}", joint=element, kp=robot.base.kp,
-                kv=robot.base.kv,
+                "position", name=f"{robot.prefix}_{joint}", joint=element, kp=kp, kv=kv,
+                ctrlrange=robot.base.ctrlrange(joint),
             )  # fmt: skip
 
 
@@ -245,6 +246,13 @@ class Scene:
             first = m.jnt_bodyid[m.joint(f"{robot.prefix}/{arm.joints[0]}").id]
             self.body_arm[np.flatnonzero(subtree_mask(m, int(first)))] = i
         self.geom_arm = self.body_arm[m.geom_bodyid]
+        # The robot's bodies (platform, arm, head, hands) and its hands' alone, for the
+        # contact log (robot-furniture collisions; impacts on objects from anything else).
+        self.robot_body = np.zeros(m.nbody, dtype=bool)
+        robot_root = prefixed_root(m, robot.prefix + "/")
+        self.robot_body[np.flatnonzero(subtree_mask(m, robot_root))] = True
+        self.hand_body = np.zeros(m.nbody, dtype=bool)
+        self.hand_body[self.gripper_bodies] = True
         self.geom_object = np.full(m.ngeom, -1, dtype=int)
         """Index into :attr:`rigid_names` of the object each geom belongs to, -1 for others."""
         self.rigid_names = [o.name for o in task.rigid_objects]
@@ -255,6 +263,15 @@ class Scene:
             name: m.site(f"{name}/inside").id
             for name in self.rigid_names
             if mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, f"{name}/inside") >= 0
+        }
+        # Fixtures (scene bodies the task moves per trial): their pose in the scene file.
+        self.fixture_bodies = {f.body: m.body(f.body).id for f in task.fixtures}
+        for body, bid in self.fixture_bodies.items():
+            if m.body_jntnum[bid] or m.body_parentid[bid] != 0:
+                raise ValueError(f"fixture {body!r} must be a body of the world without joints")
+        self._fixture_nominal = {
+            b: Pose(m.body_pos[i].copy(), m.body_quat[i].copy())
+            for b, i in self.fixture_bodies.items()
         }
         self.start_poses: dict[str, Pose] = {}
         self.peak_height: dict[str, float] = {}
@@ -297,8 +314,13 @@ class Scene:
         self.data.ctrl[self.fixed_act] = self.fixed_values
         self.data.ctrl[self.hand_acts] = self.robot.hand.posture("open")
         self.demonstrator.reset(self)
+        for body in self.fixture_bodies:
+            self.set_fixture_offset(body, placement.get(fixture_key(body), Pose.identity()))
+        if BASE_KEY in placement:
+            self.set_base_pose(placement[BASE_KEY])
         for name, pose in placement.items():
-            self.set_object_pose(name, pose)
+            if not name.startswith("@"):
+                self.set_object_pose(name, pose)
         for obj in self.task.rigid_objects:
             if obj.rests_in is not None:
                 self.set_object_pose(obj.name, self.nest_pose(placement[obj.rests_in]))
@@ -340,6 +362,17 @@ class Scene:
         self.tcp_samples: list[np.ndarray] = []
         """Every arm's TCP pose at each trace sample: (n_arms, 7) rows of position and w-x-y-z
         quaternion, for predicates that measure how well a Cartesian plan was followed."""
+        self._peak_force = np.zeros(len(self.rigid_names))
+        """Per-step peaks (:meth:`track_impacts`), by :attr:`rigid_names` index."""
+        self.object_touched: dict[str, set[str]] = {n: set() for n in self.rigid_names}
+        """Names of the bodies each object touched at any trace sample (the floor's is
+        ``world``; another object's its name), hands left out."""
+        self.robot_touched: set[str] = set()
+        """Bodies outside the robot that a geom of the robot other than its hands (links,
+        platform, head) touched at any trace sample, objects left out (a collision)."""
+        self.hand_touched: set[str] = set()
+        """Bodies outside the robot that a hand touched at any trace sample, objects left out
+        (a fingertip on the table an item is set down on; a hand that hit a wall)."""
         self.tcp_reference: dict[int, tuple[np.ndarray, np.ndarray]] = {}
         """arm index -> (times (N,), poses (N, 7)): the TCP trajectory the running plan meant
         to follow, on the scene's clock (set by the executor from ``Plan.tcp_reference``)."""
@@ -364,6 +397,74 @@ class Scene:
         a, b = self.geom_arm[d.contact.geom[: d.ncon]].T
         if np.any((a >= 0) & (b >= 0) & (a != b)):
             self.arm_contacts += 1
+        self._log_contacts()
+
+    def track_impacts(self) -> None:
+        """Raise each object's :attr:`object_peak_force` to this physics step's summed contact
+        normal force on it from anything but the hands. The executor calls it every step: an impact
+        lasts a few milliseconds, far less than a trace sample's 40 ms. Vectorised (tens of
+        microseconds a step); with pyramidal cones (whose rows are not the normal force) only
+        the trace samples count."""
+        d = self.data
+        n = d.ncon
+        if not n or not self.rigid_names or self.model.opt.cone != mujoco.mjtCone.mjCONE_ELLIPTIC:
+            return
+        geom = d.contact.geom[:n]
+        obj = self.geom_object[geom]
+        hand = self.hand_body[self.model.geom_bodyid[geom]]
+        addr = d.contact.efc_address[:n]
+        total = np.zeros(len(self.rigid_names))
+        for mine, other in ((0, 1), (1, 0)):
+            rows = (obj[:, mine] >= 0) & ~hand[:, other] & (addr >= 0)
+            if rows.any():  # an elliptic contact's first constraint row is its normal force
+                np.add.at(total, obj[rows, mine], d.efc_force[addr[rows]])
+        np.maximum(self._peak_force, total, out=self._peak_force)
+
+    def _log_contacts(self) -> None:
+        """Peak contact forces on the objects and what touched what, at one trace sample."""
+        m, d = self.model, self.data
+        if not d.ncon:
+            return
+        force = np.zeros(6)
+        total = np.zeros(len(self.rigid_names))
+        for i in range(d.ncon):
+            g1, g2 = int(d.contact.geom[i][0]), int(d.contact.geom[i][1])
+            b1, b2 = int(m.geom_bodyid[g1]), int(m.geom_bodyid[g2])
+            o1, o2 = int(self.geom_object[g1]), int(self.geom_object[g2])
+            r1, r2 = bool(self.robot_body[b1]), bool(self.robot_body[b2])
+            if (r1 and o2 < 0 and not r2) or (r2 and o1 < 0 and not r1):
+                mine, other = (b1, b2) if r1 else (b2, b1)
+                log = self.hand_touched if self.hand_body[mine] else self.robot_touched
+                log.add(self._root_name(other))
+            for obj, other_geom, other_body in ((o1, g2, b2), (o2, g1, b1)):
+                if obj < 0 or self.hand_body[other_body]:
+                    continue
+                mujoco.mj_contactForce(m, d, i, force)
+                total[obj] += float(force[0])
+                name = self.rigid_names[obj]
+                oo = int(self.geom_object[other_geom])
+                self.object_touched[name].add(
+                    self.rigid_names[oo] if oo >= 0 else self._root_name(other_body)
+                )
+        np.maximum(self._peak_force, total, out=self._peak_force)
+
+    def _root_name(self, body: int) -> str:
+        """A body's name for the logs: an object's name, else the body's own (``world`` for
+        the floor and static geoms of the scene file's worldbody)."""
+        return self.model.body(body).name or "world"
+
+    @property
+    def object_peak_force(self) -> dict[str, float]:
+        """Each object's largest summed contact normal force (N) this trial from anything but
+        the robot's hands, at any physics step the executor ran (:meth:`track_impacts`); at rest
+        it is the object's weight (plus what stands on it), an impact raises it (set down too
+        hard, knocked, dropped)."""
+        return {n: float(f) for n, f in zip(self.rigid_names, self._peak_force, strict=True)}
+
+    def note_peak_force(self, name: str, force: float) -> None:
+        """Raise an object's logged peak contact force (for scripted traces and samples)."""
+        i = self.rigid_names.index(name)
+        self._peak_force[i] = max(self._peak_force[i], float(force))
 
     def touched_objects(self, arm: int) -> tuple[str, ...]:
         """Objects whose geoms an arm's hand geoms touch now (from the current contacts)."""
@@ -442,6 +543,32 @@ class Scene:
         self.data.qpos[self.arm_qpos] = q
         self.data.qvel[self.arm_dof] = 0.0
         self.data.ctrl[self.arm_act] = q
+
+    def set_fixture_offset(self, body: str, offset: Pose) -> None:
+        """Move a fixture to its scene-file pose shifted by ``offset`` (x, y and yaw about the
+        body's origin, in the world): a change of the model, so call it before ``mj_forward``."""
+        nominal = self._fixture_nominal[body]
+        bid = self.fixture_bodies[body]
+        moved = Pose(nominal.pos + offset.pos, offset.quat) @ Pose(np.zeros(3), nominal.quat)
+        self.model.body_pos[bid] = moved.pos
+        self.model.body_quat[bid] = moved.quat
+
+    def fixture_pose(self, body: str) -> Pose:
+        """A fixture's current world pose."""
+        bid = self.fixture_bodies[body]
+        return Pose(self.data.xpos[bid].copy(), self.data.xquat[bid].copy())
+
+    def set_base_pose(self, pose: Pose) -> None:
+        """Put a mobile robot's base at a world pose (x, y and the yaw of ``pose``), at rest,
+        its servos holding it there."""
+        if not self.robot.base_joints:
+            raise ValueError(f"robot {self.robot.name!r} has no mobile base")
+        heading = pose.rotation[:, 0]
+        q = np.array([pose.pos[0], pose.pos[1], np.arctan2(heading[1], heading[0])])
+        n = len(q)
+        self.data.qpos[self.arm_qpos[:n]] = q
+        self.data.qvel[self.arm_dof[:n]] = 0.0
+        self.data.ctrl[self.arm_act[:n]] = q
 
     def arm_q(self) -> np.ndarray:
         return self.data.qpos[self.arm_qpos].copy()
