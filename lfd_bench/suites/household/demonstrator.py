@@ -34,6 +34,7 @@ import mujoco
 import numpy as np
 from dm_control import mjcf
 
+import lfd_bench.learners.capabilities as caps
 from lfd_bench._resources import data_dir
 from lfd_bench.demo.demonstrators import Demonstrator, register_demonstrator
 from lfd_bench.demo.record import Demonstration, Stream
@@ -609,6 +610,14 @@ class GlovePerson(Demonstrator):
 
     name = DEMONSTRATOR
     version = 1
+    records = frozenset(
+        {
+            caps.GLOVE,  # glove/joints
+            caps.FINGERTIP_FORCES,  # glove/forces
+            caps.HAND_POSES,  # tracker/wrist, camera/hand
+            caps.OBJECT_POSES,  # camera/object/<n>/pose on every camera frame
+        }
+    )
 
     def add_to_scene(self, arena: mjcf.RootElement, task: TaskSpec, robot: RobotSpec) -> None:
         hand.add_hand(arena, park=PARK)

@@ -40,6 +40,7 @@ from typing import Any
 import mujoco
 import numpy as np
 
+import lfd_bench.learners.capabilities as caps
 from lfd_bench.demo.record import Demonstration
 from lfd_bench.exceptions import InvalidDemoFileError, PlanningError
 from lfd_bench.geometry import Pose, quat_yaw, yaw_quat
@@ -1187,6 +1188,8 @@ class MacroOpsLearner:
     """Macro operators from a glove demonstration, mapped to ALBERT (Ehrenmann et al. 2002)."""
 
     name = "macro-ops"
+    needs = frozenset({caps.GLOVE, caps.FINGERTIP_FORCES, caps.HAND_POSES, caps.OBJECT_POSES})
+    robots = ("albert",)  # a base, one arm and a three-finger hand: built for ALBERT
 
     def fit(self, demos: Sequence[Demonstration], task: TaskSpec) -> MacroOpsSkill:
         if not demos:

@@ -30,6 +30,7 @@ from typing import Any
 
 import numpy as np
 
+import lfd_bench.learners.capabilities as caps
 from lfd_bench.demo.record import Demonstration
 from lfd_bench.exceptions import InvalidDemoFileError, PlanningError
 from lfd_bench.geometry import Pose
@@ -210,6 +211,9 @@ class HandReplayLearner:
     """The demonstrated palm replayed relative to the furniture, one fist grasp, no guards."""
 
     name = "hand-replay"
+    # The same analysis finds its grasps and releases (forces, glove) before the palm is copied.
+    needs = frozenset({caps.GLOVE, caps.FINGERTIP_FORCES, caps.HAND_POSES, caps.OBJECT_POSES})
+    robots = ("albert",)  # a base, one arm and a three-finger hand: built for ALBERT
 
     def fit(self, demos: Sequence[Demonstration], task: TaskSpec) -> HandReplaySkill:
         if not demos:
