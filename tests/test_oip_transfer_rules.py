@@ -15,11 +15,15 @@ from lfd_bench.suites.oip.learner.transfer import (
     CONTACT_APPROACH_M,
     CONTACT_CLOSER_M,
     CONTACT_HAND_M,
+    CONTACT_LIFT_M,
     CONTACT_PRESS_M,
+    PUT_DOWN_CLEARANCE_M,
     Transfer,
     _ArmState,
     close_contact,
     contact_normal,
+    final_approach,
+    lower_onto_table,
 )
 
 STEADY = np.array([0.06, 0.06, 0.10])
@@ -106,6 +110,35 @@ def test_vertical_or_wide_approaches_are_left_as_demonstrated(
     assert all(np.allclose(a.pos, b.pos) for a, b in zip(goals, closed, strict=True))
 
 
+def test_a_push_the_person_lifted_is_lowered_onto_the_table() -> None:
+    """The pushed box slid with its bottom 15 mm above the table (the person's lift): its final
+    approach is lowered, ramping in, to the put-down clearance; the rest is kept."""
+    goals, _ = _push(0.006, np.array([0.0, 1.0, 0.0]))
+    table = 0.75  # the steady box stands on it; the pushed box's bottom is at 0.765
+
+    def bottom(pose: Pose) -> float:
+        return float(pose.pos[2]) - PUSHED[2] / 2
+
+    lowered = lower_onto_table(goals, PUSHED, table)
+    floor = table + PUT_DOWN_CLEARANCE_M
+    assert bottom(lowered[-1]) == pytest.approx(floor)
+    first, _ = final_approach(goals)
+    assert first > 0
+    assert all(
+        np.allclose(a.pos, b.pos) for a, b in zip(goals[:first], lowered[:first], strict=True)
+    )
+    assert all(np.allclose(a.pos[:2], b.pos[:2]) for a, b in zip(goals, lowered, strict=True))
+    drops = np.array([a.pos[2] - b.pos[2] for a, b in zip(goals, lowered, strict=True)])
+    assert np.all(np.diff(drops) >= -1e-12)  # ramps in, no jump
+    assert min(bottom(p) for p in lowered) >= floor - 1e-12
+    # Carried higher than a slide, or put down from above: left as demonstrated.
+    high = lower_onto_table(goals, PUSHED, table - CONTACT_LIFT_M)
+    assert all(np.allclose(a.pos, b.pos) for a, b in zip(goals, high, strict=True))
+    down, _ = _push(0.006, np.array([0.0, 0.0, -1.0]))
+    kept = lower_onto_table(down, PUSHED, table)
+    assert all(np.allclose(a.pos, b.pos) for a, b in zip(down, kept, strict=True))
+
+
 def test_ends_in_contact_round_trips_and_shows_in_the_listing() -> None:
     pose = Pose(np.zeros(3), np.array([1.0, 0.0, 0.0, 0.0]))
     follow = Follow("right", "box_steady", (pose, pose), (0.0, 0.1), ends_in_contact=True)
@@ -150,15 +183,19 @@ def test_a_box_shell_covers_the_faces_of_its_box() -> None:
     assert gaps.max() <= 0.01 + 1e-12
 
 
-def _push_program(ends_in_contact: bool) -> tuple[Program, SimpleNamespace]:
+def _push_program(
+    ends_in_contact: bool, slide: float = 0.0, lift: float = 0.0
+) -> tuple[Program, SimpleNamespace]:
     """The left hand grasps the steady box, the right the pushed one, and the right's follow
-    ends with the pushed box against the steady box's -y face."""
+    ends with the pushed box against the steady box's -y face, after sliding ``slide`` (m)
+    toward it (0: the follow only holds it there), its bottom ``lift`` above the table."""
     eye = Pose(np.zeros(3), np.array([1.0, 0.0, 0.0, 0.0]))
-    touching = Pose(np.array([0.0, -(0.03 + 0.025), -0.015]), eye.quat)  # in the steady box
+    touching = Pose(np.array([0.0, -(0.03 + 0.025), -0.015 + lift]), eye.quat)  # in the steady
+    back = Pose(touching.pos - np.array([0.0, slide, 0.0]), eye.quat)
     steps = (
         ProgramStep(0.0, 1.0, left=Grasp("left", "box_steady", eye)),
         ProgramStep(1.0, 2.0, right=Grasp("right", "box_pushed", eye)),
-        ProgramStep(2.0, 3.0, right=Follow("right", "box_steady", (touching, touching),
+        ProgramStep(2.0, 3.0, right=Follow("right", "box_steady", (back, touching),
                                            (2.0, 3.0), ends_in_contact)),
     )  # fmt: skip
     planned = SimpleNamespace(
@@ -166,6 +203,7 @@ def _push_program(ends_in_contact: bool) -> tuple[Program, SimpleNamespace]:
                "box_pushed": ObjectBox(np.zeros(3), PUSHED)},
         now={"box_steady": _yawed([0.6, 0.1, 0.8], 0.3),
              "box_pushed": _yawed([0.6, -0.2, 0.785], -0.2)},
+        table_z=0.75,  # both boxes stand on it
     )  # fmt: skip
     return Program("oip/arrange-boxes-v1", steps), planned
 
@@ -186,3 +224,28 @@ def test_grasps_keep_off_where_the_other_box_and_its_hand_come_at_the_contact() 
     assert len(Transfer._contact_partner_points(planned, program, 2, "box_pushed")) == 0
     program, planned = _push_program(ends_in_contact=False)
     assert len(Transfer._contact_partner_points(planned, program, 0, "box_steady")) == 0
+
+
+def test_a_steadied_boxs_fingertips_keep_off_the_face_above_the_box_pushed_at_it() -> None:
+    """A box pushed across the table at the steadied one: the steadying hand's grasp also keeps
+    off the room of the other hand above the pushed box (a fingertip overhanging the face there
+    caught the pushed box's top edge, carried 4-7 mm up, and the guard stopped on it 6-15 mm
+    short of the steadied box). The pushed box's own grasp is not kept further off."""
+    program, planned = _push_program(ends_in_contact=True, slide=0.04)
+    steady = Transfer._contact_partner_points(planned, program, 0, "box_steady")
+    top = -0.015 + PUSHED[2] / 2  # the pushed box's top in the steady box's frame
+    assert steady[:, 2].max() == pytest.approx(top + CONTACT_HAND_M, abs=1e-9)
+    assert steady[:, 2].min() == pytest.approx(-0.015 - PUSHED[2] / 2, abs=1e-9)
+    assert steady[:, 1].max() == pytest.approx(-0.03 + CONTACT_CLOSER_M, abs=1e-9)
+    pushed = Transfer._contact_partner_points(planned, program, 1, "box_pushed")
+    assert pushed[:, 2].max() == pytest.approx(0.015 + STEADY[2] / 2, abs=1e-9)
+    # Where the push will carry it: a box the person slid lifted is lowered onto the table.
+    program, planned = _push_program(ends_in_contact=True, slide=0.04, lift=0.012)
+    lowered = Transfer._contact_partner_points(planned, program, 0, "box_steady")
+    assert lowered[:, 2].max() == pytest.approx(
+        top + PUT_DOWN_CLEARANCE_M + CONTACT_HAND_M, abs=1e-9
+    )
+    # No push across the table (the follow only holds the box there): not grown upward.
+    program, planned = _push_program(ends_in_contact=True)
+    held = Transfer._contact_partner_points(planned, program, 0, "box_steady")
+    assert held[:, 2].max() == pytest.approx(top, abs=1e-9)

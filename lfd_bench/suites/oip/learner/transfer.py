@@ -176,13 +176,22 @@ pushed box over the table reads well under a newton once it slides; 3 N holds th
 without shoving the steadied box out of its grip."""
 CONTACT_HAND_M = 0.03
 """How far beside a contact partner's box its hand's fingers may be (a finger 2 cm thick on the
-box's side, and some room): no grasp of the other object reaches there at the contact."""
+box's side, and some room): no grasp of the other object reaches there at the contact. Above a
+box pushed across the table at a steadied one too: the pushing hand is there, and a steadying
+fingertip overhanging the contact face just above the pushed box's top is caught by it."""
 CONTACT_CLOSER_M = 0.012
 """How much nearer than in the demonstration (where the tracker saw the boxes 4-6 mm apart) a
 contact partner's face may come once the contact is closed and pushed (``CONTACT_GUARD_REACH_M``
 past the perceived contact, less the press a guard stops at): no fingertip may reach there."""
 CONTACT_MAX_SHIFT_M = 0.03
 """A gap wider than this is no perception error to close: the follow is left as demonstrated."""
+CONTACT_LIFT_M = 0.02
+"""A held object that a follow ending in contact brings across the table to its reference with
+its bottom at most this far above the table top is lowered onto the table over the final
+approach (to ``PUT_DOWN_CLEARANCE_M``): the person slid the box lifted (3-15 mm in our
+demonstrations), and a box pushed that high catches a fingertip above the steadied box's face or,
+let go against the steadied box, drops and comes to rest 2 mm off it. Higher than this is
+a deliberate carry, left as demonstrated."""
 
 
 def final_approach(goals: list[Pose]) -> tuple[int, np.ndarray] | None:
@@ -259,6 +268,41 @@ def close_contact(
     weight[:first] = 0.0
     shift = (gap + press) * n
     return [Pose(g.pos + w * shift, g.quat) for g, w in zip(goals, weight, strict=True)]
+
+
+def lower_onto_table(goals: list[Pose], held_extent: np.ndarray, table_z: float) -> list[Pose]:
+    """A follow's box goals of the held object with its final approach across the table
+    lowered, ramping in, so that it ends ``PUT_DOWN_CLEARANCE_M`` above the table top: where
+    the demonstrated object ends at most ``CONTACT_LIFT_M`` above it (a slide the person did
+    lifted), and the approach is horizontal (:func:`final_approach`).
+
+    Our addition: the OIP copies the person's motion, lift included (Huang, Fox & Cakmak 2017,
+    §V-A), and pushing one box against another (§VII-A 5) is a slide; the paper's robot uses the
+    table it perceives only to keep clear of it (§VII-C), as do the put-downs here
+    (``PUT_DOWN_CLEARANCE_M``). No goal is lowered below that clearance."""
+    approach = final_approach(goals)
+    if approach is None:
+        return goals
+    first, _ = approach
+
+    def bottom(pose: Pose) -> float:
+        return float(pose.pos[2]) - 0.5 * float(np.abs(pose.rotation) @ held_extent @ [0, 0, 1])
+
+    floor = table_z + PUT_DOWN_CLEARANCE_M
+    lift = bottom(goals[-1]) - floor
+    if lift <= 0.0 or lift > CONTACT_LIFT_M:
+        return goals
+    back = goals[first].pos
+    motion = goals[-1].pos - back
+    motion[2] = 0.0
+    d = motion / max(float(np.linalg.norm(motion)), 1e-9)
+    out = list(goals[:first])
+    for g in goals[first:]:
+        w = float(np.clip((g.pos - back) @ d / max(float(motion @ d), 1e-9), 0.0, 1.0))
+        drop = min(w * lift, max(bottom(g) - floor, 0.0))
+        out.append(Pose(g.pos - np.array([0.0, 0.0, drop]), g.quat))
+    out[-1] = Pose(goals[-1].pos - np.array([0.0, 0.0, lift]), goals[-1].quat)
+    return out
 
 
 @cache
@@ -574,21 +618,32 @@ class Transfer:
                     mover = grasp.object
                     if mover == ref:
                         continue
-                    at_contact = {
-                        ref: self.now[ref],
-                        mover: self.now[ref]
-                        @ object_in_reference(action.trajectory[-1], grasp.ee_in_object),
-                    }
+                    path = [
+                        self.now[ref] @ object_in_reference(ee, grasp.ee_in_object)
+                        for ee in action.trajectory
+                    ]
+                    pushed = final_approach(path) is not None  # across the table
+                    if pushed:  # where the push will carry it (the follow's own lowering)
+                        path = lower_onto_table(path, self.boxes[mover].extent, self.table_z)
+                    at_contact = {ref: self.now[ref], mover: path[-1]}
                     partner = mover if obj == ref else ref
                     pose = at_contact[partner]
                     # Grown across the contact by the other hand's room, toward obj by how
-                    # much further than the demonstration saw it the contact is closed, and
-                    # not upward.
+                    # much further than the demonstration saw it the contact is closed, and,
+                    # for the steadied object's grasp where the partner is pushed at it across
+                    # the table, upward by the other hand's room: no fingertip of the steadying
+                    # hand may overhang the face the boxes meet at just above the pushed box,
+                    # where a box carried a few millimetres high (the grip's give, the person's
+                    # lift) catches it and the guard stops on the fingertip, short of the box.
                     facing = pose.rotation.T @ (at_contact[obj].pos - pose.pos)
                     grow = np.full(3, 2 * CONTACT_HAND_M)
                     grow[int(np.argmax(np.abs(facing[:2])))] = 2 * CONTACT_CLOSER_M
                     grow[2] = 0.0
-                    shell = box_shell(self.boxes[partner].extent + grow, TABLE_GRID_M)
+                    centre = np.zeros(3)
+                    if pushed and obj == ref:  # boxes stand upright: their z is the world's
+                        grow[2] = CONTACT_HAND_M
+                        centre[2] = CONTACT_HAND_M / 2
+                    shell = box_shell(self.boxes[partner].extent + grow, TABLE_GRID_M) + centre
                     body = self.boxes[obj].body_pose(at_contact[obj])
                     world = shell @ pose.rotation.T + pose.pos
                     out.append((world - body.pos) @ body.rotation)
@@ -760,6 +815,8 @@ class Transfer:
             contact = contact_normal(goals, *pair)
             press = CONTACT_PRESS_M if sensor is None else -CONTACT_GUARD_START_M
             goals = close_contact(goals, *pair, press=press)
+            if contact is not None:  # across the table: a slide, not the person's lift
+                goals = lower_onto_table(goals, pair[0], self.table_z)
             if sensor is not None and contact is not None:
                 guard_on = (sensor, contact[1])
         turns = list(enumerate(relaxed_yaw_options(state.pinch_in_object, state.held_round)))
