@@ -10,8 +10,10 @@ import pytest
 
 from lfd_bench.geometry import Pose
 from lfd_bench.perception.boxes import ObjectBox, box_separation, box_shell
+from lfd_bench.suites.oip.learner import transfer
 from lfd_bench.suites.oip.learner.program import Follow, Grasp, Program, ProgramStep
 from lfd_bench.suites.oip.learner.transfer import (
+    APPROACH_CHECK_RAD,
     CONTACT_APPROACH_M,
     CONTACT_CLOSER_M,
     CONTACT_HAND_M,
@@ -249,3 +251,50 @@ def test_a_steadied_boxs_fingertips_keep_off_the_face_above_the_box_pushed_at_it
     program, planned = _push_program(ends_in_contact=True)
     held = Transfer._contact_partner_points(planned, program, 0, "box_steady")
     assert held[:, 2].max() == pytest.approx(top, abs=1e-9)
+
+
+class _CornerChecker:
+    """Joint space with a blocked spot at (0.5, 0.5) that the planner's coarse edge checks
+    (0.02 rad) step over and a check at ``APPROACH_CHECK_RAD`` finds."""
+
+    def joint_limits(self) -> tuple[np.ndarray, np.ndarray]:
+        return np.full(2, -1.0), np.full(2, 1.0)
+
+    def segment_free(
+        self, q0: np.ndarray, q1: np.ndarray, resolution_rad: float = 0.02, check_start: bool = True
+    ) -> bool:
+        n = max(1, int(np.ceil(np.max(np.abs(q1 - q0)) / resolution_rad)))
+        points = [q0 + (q1 - q0) * i / n for i in range(n + 1)]
+        return all(np.linalg.norm(p - 0.5) > 0.004 for p in points)
+
+
+def test_a_way_kept_clear_is_planned_again_where_it_cuts_a_corner_between_coarse_checks(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """An open gripper's way to a pre-grasp (kept ``APPROACH_CLEARANCE_M`` clear) that the RRT
+    checked at 0.02 rad but that passes through the obstacle between those checks is planned
+    again at ``APPROACH_CHECK_RAD``; ways that may touch (no clearance asked) are kept."""
+    start, goal = np.zeros(2), np.ones(2)
+    cutting = np.vstack([start, [0.5005, 0.5005], goal])  # coarse samples miss the spot
+    around = np.vstack([start, [0.9, 0.1], goal])
+    calls: list[float] = []
+
+    def rrt(checker, q0, q1, low, high, rng, max_iters=2000, resolution=0.02):  # noqa: ANN001, ANN202
+        calls.append(resolution)
+        return around if resolution == APPROACH_CHECK_RAD else cutting
+
+    monkeypatch.setattr(transfer, "rrt_connect", rrt)
+    checker = _CornerChecker()
+    planned = SimpleNamespace(
+        arms={"left": _ArmState(start)},
+        _planner=lambda arm: None,
+        _checker=lambda arm, ignore, margin=0.0: checker,
+        report=transfer.TransferReport(),
+        rng=np.random.default_rng(0),
+    )
+    pose = Pose(np.zeros(3), np.array([1.0, 0.0, 0.0, 0.0]))
+    path = Transfer._move_to(planned, "left", pose, [], q_goal=goal, margin=0.01)
+    assert np.array_equal(path, around) and calls == [0.02, APPROACH_CHECK_RAD]
+    calls.clear()
+    path = Transfer._move_to(planned, "left", pose, [], q_goal=goal)
+    assert np.array_equal(path, cutting) and calls == [0.02]

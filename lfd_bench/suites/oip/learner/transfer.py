@@ -40,6 +40,7 @@ failure raises :class:`~lfd_bench.exceptions.PlanningError` with the reason.
 from __future__ import annotations
 
 import copy
+import itertools
 from dataclasses import dataclass
 from functools import cache
 
@@ -100,6 +101,11 @@ APPROACH_CLEARANCE_M = 0.01
 other arm) where it can (a pre-grasp beside the table top may itself be closer: then touching is
 all that is refused): at the arm's top speed the servos cut corners by several millimetres, and
 a finger grazing a cup on the way flings it off the table."""
+APPROACH_CHECK_RAD = 0.005
+"""A way kept ``APPROACH_CLEARANCE_M`` clear is checked at joint samples at most this far apart
+(rad): the planner's 0.02 rad lets a fingertip 0.8 m out move 16 mm between checks, more than
+the clearance, and one RRT way to a pre-grasp beside the steadied box cut its corner 1.5 mm deep
+and tipped it over. A way that fails is planned again at this resolution."""
 PUT_DOWN_CLEARANCE_M = 0.002
 """A carried object's goal keeps its bottom at least this far above the table top."""
 TABLE_GRID_M = 0.008
@@ -498,7 +504,9 @@ class Transfer:
             except PlanningError:
                 pass
             q_goal = self._solve_free(arm, goal, state.q, checker)
-        elif checker.segment_free(state.q, q_goal):
+        elif checker.segment_free(state.q, q_goal) and (
+            margin <= 0.0 or checker.segment_free(state.q, q_goal, APPROACH_CHECK_RAD)
+        ):
             self.report.straight_moves += 1
             return np.vstack([state.q, q_goal])
         low, high = checker.joint_limits()
@@ -509,6 +517,14 @@ class Transfer:
         high = np.where(rolls, np.minimum(high, np.maximum(state.q, q_goal) + np.pi), high)
         try:
             path = rrt_connect(checker, state.q, q_goal, low, high, self.rng, max_iters=1500)
+            if margin > 0.0 and not all(
+                checker.segment_free(a, b, APPROACH_CHECK_RAD, check_start=False)
+                for a, b in itertools.pairwise(path)
+            ):  # a corner cut between the coarse checks: plan again, checking as finely
+                path = rrt_connect(
+                    checker, state.q, q_goal, low, high, self.rng, max_iters=1500,
+                    resolution=APPROACH_CHECK_RAD,
+                )  # fmt: skip
         except PlanningError as exc:
             where = np.round(goal.pos, 3).tolist()
             raise PlanningError(f"{arm} arm: no path to {where} ({exc})") from None
