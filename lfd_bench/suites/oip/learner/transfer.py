@@ -638,7 +638,14 @@ class Transfer:
                         self.now[ref] @ object_in_reference(ee, grasp.ee_in_object)
                         for ee in action.trajectory
                     ]
-                    pushed = final_approach(path) is not None  # across the table
+                    # Closed across a side face, as the follow closes it (not a put-down on
+                    # top of the reference, nor a gap too wide to close).
+                    pushed = (
+                        contact_normal(
+                            path, self.boxes[mover].extent, self.now[ref], self.boxes[ref].extent
+                        )
+                        is not None
+                    )
                     if pushed:  # where the push will carry it (the follow's own lowering)
                         path = lower_onto_table(path, self.boxes[mover].extent, self.table_z)
                     at_contact = {ref: self.now[ref], mover: path[-1]}
