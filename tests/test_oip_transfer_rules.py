@@ -190,9 +190,11 @@ def _push_program(
 ) -> tuple[Program, SimpleNamespace]:
     """The left hand grasps the steady box, the right the pushed one, and the right's follow
     ends with the pushed box against the steady box's -y face, after sliding ``slide`` (m)
-    toward it (0: the follow only holds it there), its bottom ``lift`` above the table."""
+    toward it (0: the follow only holds it there), its bottom ``lift`` above the put-down
+    clearance over the table."""
     eye = Pose(np.zeros(3), np.array([1.0, 0.0, 0.0, 0.0]))
-    touching = Pose(np.array([0.0, -(0.03 + 0.025), -0.015 + lift]), eye.quat)  # in the steady
+    z = -0.015 + PUT_DOWN_CLEARANCE_M + lift  # in the steady box
+    touching = Pose(np.array([0.0, -(0.03 + 0.025), z]), eye.quat)
     back = Pose(touching.pos - np.array([0.0, slide, 0.0]), eye.quat)
     steps = (
         ProgramStep(0.0, 1.0, left=Grasp("left", "box_steady", eye)),
@@ -235,18 +237,21 @@ def test_a_steadied_boxs_fingertips_keep_off_the_face_above_the_box_pushed_at_it
     short of the steadied box). The pushed box's own grasp is not kept further off."""
     program, planned = _push_program(ends_in_contact=True, slide=0.04)
     steady = Transfer._contact_partner_points(planned, program, 0, "box_steady")
-    top = -0.015 + PUSHED[2] / 2  # the pushed box's top in the steady box's frame
+    centre = -0.015 + PUT_DOWN_CLEARANCE_M  # the pushed box's centre in the steady box's frame
+    top = centre + PUSHED[2] / 2
     assert steady[:, 2].max() == pytest.approx(top + CONTACT_HAND_M, abs=1e-9)
-    assert steady[:, 2].min() == pytest.approx(-0.015 - PUSHED[2] / 2, abs=1e-9)
+    assert steady[:, 2].min() == pytest.approx(centre - PUSHED[2] / 2, abs=1e-9)
     assert steady[:, 1].max() == pytest.approx(-0.03 + CONTACT_CLOSER_M, abs=1e-9)
     pushed = Transfer._contact_partner_points(planned, program, 1, "box_pushed")
-    assert pushed[:, 2].max() == pytest.approx(0.015 + STEADY[2] / 2, abs=1e-9)
+    assert pushed[:, 2].max() == pytest.approx(-centre + STEADY[2] / 2, abs=1e-9)
     # Where the push will carry it: a box the person slid lifted is lowered onto the table.
     program, planned = _push_program(ends_in_contact=True, slide=0.04, lift=0.012)
     lowered = Transfer._contact_partner_points(planned, program, 0, "box_steady")
-    assert lowered[:, 2].max() == pytest.approx(
-        top + PUT_DOWN_CLEARANCE_M + CONTACT_HAND_M, abs=1e-9
-    )
+    assert lowered[:, 2].max() == pytest.approx(top + CONTACT_HAND_M, abs=1e-9)
+    # ... and one the tracker saw 4 mm into the table is lifted onto it, as the follow's goals.
+    program, planned = _push_program(ends_in_contact=True, slide=0.04, lift=-0.004)
+    sunk = Transfer._contact_partner_points(planned, program, 0, "box_steady")
+    assert sunk[:, 2].max() == pytest.approx(top + CONTACT_HAND_M, abs=1e-9)
     # No push across the table (the follow only holds the box there): not grown upward.
     program, planned = _push_program(ends_in_contact=True)
     held = Transfer._contact_partner_points(planned, program, 0, "box_steady")

@@ -276,6 +276,16 @@ def close_contact(
     return [Pose(g.pos + w * shift, g.quat) for g, w in zip(goals, weight, strict=True)]
 
 
+def above_table(goal: Pose, extent: np.ndarray, table_z: float) -> Pose:
+    """Nothing goes through the table the system sees: a carried object's box goal that tracker
+    noise left a millimetre or two low is lifted onto the top (``PUT_DOWN_CLEARANCE_M``)."""
+    half_z = 0.5 * float(np.abs(goal.rotation) @ extent @ np.array([0.0, 0.0, 1.0]))
+    low = table_z + PUT_DOWN_CLEARANCE_M - (goal.pos[2] - half_z)
+    if low > 0:
+        goal = Pose(goal.pos + np.array([0.0, 0.0, low]), goal.quat)
+    return goal
+
+
 def lower_onto_table(goals: list[Pose], held_extent: np.ndarray, table_z: float) -> list[Pose]:
     """A follow's box goals of the held object with its final approach across the table
     lowered, ramping in, so that it ends ``PUT_DOWN_CLEARANCE_M`` above the table top: where
@@ -634,8 +644,12 @@ class Transfer:
                     mover = grasp.object
                     if mover == ref:
                         continue
-                    path = [
-                        self.now[ref] @ object_in_reference(ee, grasp.ee_in_object)
+                    path = [  # the follow's goals (:meth:`_object_goal`)
+                        above_table(
+                            self.now[ref] @ object_in_reference(ee, grasp.ee_in_object),
+                            self.boxes[mover].extent,
+                            self.table_z,
+                        )
                         for ee in action.trajectory
                     ]
                     # Closed across a side face, as the follow closes it (not a put-down on
@@ -775,14 +789,7 @@ class Transfer:
 
     def _object_goal(self, arm: str, reference: str, ee_in_ref: Pose, grasp: Grasp) -> Pose:
         goal = self._ref_pose(arm, reference) @ object_in_reference(ee_in_ref, grasp.ee_in_object)
-        # Nothing goes through the table the system sees: a put-down pose that tracker noise
-        # left a millimetre or two low is lifted onto the top.
-        extent = self.boxes[grasp.object].extent
-        half_z = 0.5 * float(np.abs(goal.rotation) @ extent @ np.array([0.0, 0.0, 1.0]))
-        low = self.table_z + PUT_DOWN_CLEARANCE_M - (goal.pos[2] - half_z)
-        if low > 0:
-            goal = Pose(goal.pos + np.array([0.0, 0.0, low]), goal.quat)
-        return goal
+        return above_table(goal, self.boxes[grasp.object].extent, self.table_z)
 
     def _carry(self, arm: str, action: Move, only: int | None = None) -> tuple[np.ndarray, int]:
         """Move the held object to its goal; a round one may arrive turned about its axis (the
