@@ -10,16 +10,22 @@ import pytest
 
 from lfd_bench.geometry import Pose
 from lfd_bench.perception.boxes import ObjectBox, box_separation, box_shell
+from lfd_bench.suites.oip.learner import transfer
 from lfd_bench.suites.oip.learner.program import Follow, Grasp, Program, ProgramStep
 from lfd_bench.suites.oip.learner.transfer import (
+    APPROACH_CHECK_RAD,
     CONTACT_APPROACH_M,
     CONTACT_CLOSER_M,
     CONTACT_HAND_M,
+    CONTACT_LIFT_M,
     CONTACT_PRESS_M,
+    PUT_DOWN_CLEARANCE_M,
     Transfer,
     _ArmState,
     close_contact,
     contact_normal,
+    final_approach,
+    lower_onto_table,
 )
 
 STEADY = np.array([0.06, 0.06, 0.10])
@@ -106,6 +112,35 @@ def test_vertical_or_wide_approaches_are_left_as_demonstrated(
     assert all(np.allclose(a.pos, b.pos) for a, b in zip(goals, closed, strict=True))
 
 
+def test_a_push_the_person_lifted_is_lowered_onto_the_table() -> None:
+    """The pushed box slid with its bottom 15 mm above the table (the person's lift): its final
+    approach is lowered, ramping in, to the put-down clearance; the rest is kept."""
+    goals, _ = _push(0.006, np.array([0.0, 1.0, 0.0]))
+    table = 0.75  # the steady box stands on it; the pushed box's bottom is at 0.765
+
+    def bottom(pose: Pose) -> float:
+        return float(pose.pos[2]) - PUSHED[2] / 2
+
+    lowered = lower_onto_table(goals, PUSHED, table)
+    floor = table + PUT_DOWN_CLEARANCE_M
+    assert bottom(lowered[-1]) == pytest.approx(floor)
+    first, _ = final_approach(goals)
+    assert first > 0
+    assert all(
+        np.allclose(a.pos, b.pos) for a, b in zip(goals[:first], lowered[:first], strict=True)
+    )
+    assert all(np.allclose(a.pos[:2], b.pos[:2]) for a, b in zip(goals, lowered, strict=True))
+    drops = np.array([a.pos[2] - b.pos[2] for a, b in zip(goals, lowered, strict=True)])
+    assert np.all(np.diff(drops) >= -1e-12)  # ramps in, no jump
+    assert min(bottom(p) for p in lowered) >= floor - 1e-12
+    # Carried higher than a slide, or put down from above: left as demonstrated.
+    high = lower_onto_table(goals, PUSHED, table - CONTACT_LIFT_M)
+    assert all(np.allclose(a.pos, b.pos) for a, b in zip(goals, high, strict=True))
+    down, _ = _push(0.006, np.array([0.0, 0.0, -1.0]))
+    kept = lower_onto_table(down, PUSHED, table)
+    assert all(np.allclose(a.pos, b.pos) for a, b in zip(down, kept, strict=True))
+
+
 def test_ends_in_contact_round_trips_and_shows_in_the_listing() -> None:
     pose = Pose(np.zeros(3), np.array([1.0, 0.0, 0.0, 0.0]))
     follow = Follow("right", "box_steady", (pose, pose), (0.0, 0.1), ends_in_contact=True)
@@ -150,15 +185,21 @@ def test_a_box_shell_covers_the_faces_of_its_box() -> None:
     assert gaps.max() <= 0.01 + 1e-12
 
 
-def _push_program(ends_in_contact: bool) -> tuple[Program, SimpleNamespace]:
+def _push_program(
+    ends_in_contact: bool, slide: float = 0.0, lift: float = 0.0
+) -> tuple[Program, SimpleNamespace]:
     """The left hand grasps the steady box, the right the pushed one, and the right's follow
-    ends with the pushed box against the steady box's -y face."""
+    ends with the pushed box against the steady box's -y face, after sliding ``slide`` (m)
+    toward it (0: the follow only holds it there), its bottom ``lift`` above the put-down
+    clearance over the table."""
     eye = Pose(np.zeros(3), np.array([1.0, 0.0, 0.0, 0.0]))
-    touching = Pose(np.array([0.0, -(0.03 + 0.025), -0.015]), eye.quat)  # in the steady box
+    z = -0.015 + PUT_DOWN_CLEARANCE_M + lift  # in the steady box
+    touching = Pose(np.array([0.0, -(0.03 + 0.025), z]), eye.quat)
+    back = Pose(touching.pos - np.array([0.0, slide, 0.0]), eye.quat)
     steps = (
         ProgramStep(0.0, 1.0, left=Grasp("left", "box_steady", eye)),
         ProgramStep(1.0, 2.0, right=Grasp("right", "box_pushed", eye)),
-        ProgramStep(2.0, 3.0, right=Follow("right", "box_steady", (touching, touching),
+        ProgramStep(2.0, 3.0, right=Follow("right", "box_steady", (back, touching),
                                            (2.0, 3.0), ends_in_contact)),
     )  # fmt: skip
     planned = SimpleNamespace(
@@ -166,6 +207,7 @@ def _push_program(ends_in_contact: bool) -> tuple[Program, SimpleNamespace]:
                "box_pushed": ObjectBox(np.zeros(3), PUSHED)},
         now={"box_steady": _yawed([0.6, 0.1, 0.8], 0.3),
              "box_pushed": _yawed([0.6, -0.2, 0.785], -0.2)},
+        table_z=0.75,  # both boxes stand on it
     )  # fmt: skip
     return Program("oip/arrange-boxes-v1", steps), planned
 
@@ -186,3 +228,78 @@ def test_grasps_keep_off_where_the_other_box_and_its_hand_come_at_the_contact() 
     assert len(Transfer._contact_partner_points(planned, program, 2, "box_pushed")) == 0
     program, planned = _push_program(ends_in_contact=False)
     assert len(Transfer._contact_partner_points(planned, program, 0, "box_steady")) == 0
+
+
+def test_a_steadied_boxs_fingertips_keep_off_the_face_above_the_box_pushed_at_it() -> None:
+    """A box pushed across the table at the steadied one: the steadying hand's grasp also keeps
+    off the room of the other hand above the pushed box (a fingertip overhanging the face there
+    caught the pushed box's top edge, carried 4-7 mm up, and the guard stopped on it 6-15 mm
+    short of the steadied box). The pushed box's own grasp is not kept further off."""
+    program, planned = _push_program(ends_in_contact=True, slide=0.04)
+    steady = Transfer._contact_partner_points(planned, program, 0, "box_steady")
+    centre = -0.015 + PUT_DOWN_CLEARANCE_M  # the pushed box's centre in the steady box's frame
+    top = centre + PUSHED[2] / 2
+    assert steady[:, 2].max() == pytest.approx(top + CONTACT_HAND_M, abs=1e-9)
+    assert steady[:, 2].min() == pytest.approx(centre - PUSHED[2] / 2, abs=1e-9)
+    assert steady[:, 1].max() == pytest.approx(-0.03 + CONTACT_CLOSER_M, abs=1e-9)
+    pushed = Transfer._contact_partner_points(planned, program, 1, "box_pushed")
+    assert pushed[:, 2].max() == pytest.approx(-centre + STEADY[2] / 2, abs=1e-9)
+    # Where the push will carry it: a box the person slid lifted is lowered onto the table.
+    program, planned = _push_program(ends_in_contact=True, slide=0.04, lift=0.012)
+    lowered = Transfer._contact_partner_points(planned, program, 0, "box_steady")
+    assert lowered[:, 2].max() == pytest.approx(top + CONTACT_HAND_M, abs=1e-9)
+    # ... and one the tracker saw 4 mm into the table is lifted onto it, as the follow's goals.
+    program, planned = _push_program(ends_in_contact=True, slide=0.04, lift=-0.004)
+    sunk = Transfer._contact_partner_points(planned, program, 0, "box_steady")
+    assert sunk[:, 2].max() == pytest.approx(top + CONTACT_HAND_M, abs=1e-9)
+    # No push across the table (the follow only holds the box there): not grown upward.
+    program, planned = _push_program(ends_in_contact=True)
+    held = Transfer._contact_partner_points(planned, program, 0, "box_steady")
+    assert held[:, 2].max() == pytest.approx(top, abs=1e-9)
+
+
+class _CornerChecker:
+    """Joint space with a blocked spot at (0.5, 0.5) that the planner's coarse edge checks
+    (0.02 rad) step over and a check at ``APPROACH_CHECK_RAD`` finds."""
+
+    def joint_limits(self) -> tuple[np.ndarray, np.ndarray]:
+        return np.full(2, -1.0), np.full(2, 1.0)
+
+    def segment_free(
+        self, q0: np.ndarray, q1: np.ndarray, resolution_rad: float = 0.02, check_start: bool = True
+    ) -> bool:
+        n = max(1, int(np.ceil(np.max(np.abs(q1 - q0)) / resolution_rad)))
+        points = [q0 + (q1 - q0) * i / n for i in range(n + 1)]
+        return all(np.linalg.norm(p - 0.5) > 0.004 for p in points)
+
+
+def test_a_way_kept_clear_is_planned_again_where_it_cuts_a_corner_between_coarse_checks(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """An open gripper's way to a pre-grasp (kept ``APPROACH_CLEARANCE_M`` clear) that the RRT
+    checked at 0.02 rad but that passes through the obstacle between those checks is planned
+    again at ``APPROACH_CHECK_RAD``; ways that may touch (no clearance asked) are kept."""
+    start, goal = np.zeros(2), np.ones(2)
+    cutting = np.vstack([start, [0.5005, 0.5005], goal])  # coarse samples miss the spot
+    around = np.vstack([start, [0.9, 0.1], goal])
+    calls: list[float] = []
+
+    def rrt(checker, q0, q1, low, high, rng, max_iters=2000, resolution=0.02):  # noqa: ANN001, ANN202
+        calls.append(resolution)
+        return around if resolution == APPROACH_CHECK_RAD else cutting
+
+    monkeypatch.setattr(transfer, "rrt_connect", rrt)
+    checker = _CornerChecker()
+    planned = SimpleNamespace(
+        arms={"left": _ArmState(start)},
+        _planner=lambda arm: None,
+        _checker=lambda arm, ignore, margin=0.0: checker,
+        report=transfer.TransferReport(),
+        rng=np.random.default_rng(0),
+    )
+    pose = Pose(np.zeros(3), np.array([1.0, 0.0, 0.0, 0.0]))
+    path = Transfer._move_to(planned, "left", pose, [], q_goal=goal, margin=0.01)
+    assert np.array_equal(path, around) and calls == [0.02, APPROACH_CHECK_RAD]
+    calls.clear()
+    path = Transfer._move_to(planned, "left", pose, [], q_goal=goal)
+    assert np.array_equal(path, cutting) and calls == [0.02]

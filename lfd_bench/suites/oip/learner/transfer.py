@@ -40,6 +40,7 @@ failure raises :class:`~lfd_bench.exceptions.PlanningError` with the reason.
 from __future__ import annotations
 
 import copy
+import itertools
 from dataclasses import dataclass
 from functools import cache
 
@@ -100,6 +101,11 @@ APPROACH_CLEARANCE_M = 0.01
 other arm) where it can (a pre-grasp beside the table top may itself be closer: then touching is
 all that is refused): at the arm's top speed the servos cut corners by several millimetres, and
 a finger grazing a cup on the way flings it off the table."""
+APPROACH_CHECK_RAD = 0.005
+"""A way kept ``APPROACH_CLEARANCE_M`` clear is checked at joint samples at most this far apart
+(rad): the planner's 0.02 rad lets a fingertip 0.8 m out move 16 mm between checks, more than
+the clearance, and one RRT way to a pre-grasp beside the steadied box cut its corner 1.5 mm deep
+and tipped it over. A way that fails is planned again at this resolution."""
 PUT_DOWN_CLEARANCE_M = 0.002
 """A carried object's goal keeps its bottom at least this far above the table top."""
 TABLE_GRID_M = 0.008
@@ -176,13 +182,22 @@ pushed box over the table reads well under a newton once it slides; 3 N holds th
 without shoving the steadied box out of its grip."""
 CONTACT_HAND_M = 0.03
 """How far beside a contact partner's box its hand's fingers may be (a finger 2 cm thick on the
-box's side, and some room): no grasp of the other object reaches there at the contact."""
+box's side, and some room): no grasp of the other object reaches there at the contact. Above a
+box pushed across the table at a steadied one too: the pushing hand is there, and a steadying
+fingertip overhanging the contact face just above the pushed box's top is caught by it."""
 CONTACT_CLOSER_M = 0.012
 """How much nearer than in the demonstration (where the tracker saw the boxes 4-6 mm apart) a
 contact partner's face may come once the contact is closed and pushed (``CONTACT_GUARD_REACH_M``
 past the perceived contact, less the press a guard stops at): no fingertip may reach there."""
 CONTACT_MAX_SHIFT_M = 0.03
 """A gap wider than this is no perception error to close: the follow is left as demonstrated."""
+CONTACT_LIFT_M = 0.02
+"""A held object that a follow ending in contact brings across the table to its reference with
+its bottom at most this far above the table top is lowered onto the table over the final
+approach (to ``PUT_DOWN_CLEARANCE_M``): the person slid the box lifted (3-15 mm in our
+demonstrations), and a box pushed that high catches a fingertip above the steadied box's face or,
+let go against the steadied box, drops and comes to rest 2 mm off it. Higher than this is
+a deliberate carry, left as demonstrated."""
 
 
 def final_approach(goals: list[Pose]) -> tuple[int, np.ndarray] | None:
@@ -259,6 +274,51 @@ def close_contact(
     weight[:first] = 0.0
     shift = (gap + press) * n
     return [Pose(g.pos + w * shift, g.quat) for g, w in zip(goals, weight, strict=True)]
+
+
+def above_table(goal: Pose, extent: np.ndarray, table_z: float) -> Pose:
+    """Nothing goes through the table the system sees: a carried object's box goal that tracker
+    noise left a millimetre or two low is lifted onto the top (``PUT_DOWN_CLEARANCE_M``)."""
+    half_z = 0.5 * float(np.abs(goal.rotation) @ extent @ np.array([0.0, 0.0, 1.0]))
+    low = table_z + PUT_DOWN_CLEARANCE_M - (goal.pos[2] - half_z)
+    if low > 0:
+        goal = Pose(goal.pos + np.array([0.0, 0.0, low]), goal.quat)
+    return goal
+
+
+def lower_onto_table(goals: list[Pose], held_extent: np.ndarray, table_z: float) -> list[Pose]:
+    """A follow's box goals of the held object with its final approach across the table
+    lowered, ramping in, so that it ends ``PUT_DOWN_CLEARANCE_M`` above the table top: where
+    the demonstrated object ends at most ``CONTACT_LIFT_M`` above it (a slide the person did
+    lifted), and the approach is horizontal (:func:`final_approach`).
+
+    Our addition: the OIP copies the person's motion, lift included (Huang, Fox & Cakmak 2017,
+    §V-A), and pushing one box against another (§VII-A 5) is a slide; the paper's robot uses the
+    table it perceives only to keep clear of it (§VII-C), as do the put-downs here
+    (``PUT_DOWN_CLEARANCE_M``). No goal is lowered below that clearance."""
+    approach = final_approach(goals)
+    if approach is None:
+        return goals
+    first, _ = approach
+
+    def bottom(pose: Pose) -> float:
+        return float(pose.pos[2]) - 0.5 * float(np.abs(pose.rotation) @ held_extent @ [0, 0, 1])
+
+    floor = table_z + PUT_DOWN_CLEARANCE_M
+    lift = bottom(goals[-1]) - floor
+    if lift <= 0.0 or lift > CONTACT_LIFT_M:
+        return goals
+    back = goals[first].pos
+    motion = goals[-1].pos - back
+    motion[2] = 0.0
+    d = motion / max(float(np.linalg.norm(motion)), 1e-9)
+    out = list(goals[:first])
+    for g in goals[first:]:
+        w = float(np.clip((g.pos - back) @ d / max(float(motion @ d), 1e-9), 0.0, 1.0))
+        drop = min(w * lift, max(bottom(g) - floor, 0.0))
+        out.append(Pose(g.pos - np.array([0.0, 0.0, drop]), g.quat))
+    out[-1] = Pose(goals[-1].pos - np.array([0.0, 0.0, lift]), goals[-1].quat)
+    return out
 
 
 @cache
@@ -454,7 +514,9 @@ class Transfer:
             except PlanningError:
                 pass
             q_goal = self._solve_free(arm, goal, state.q, checker)
-        elif checker.segment_free(state.q, q_goal):
+        elif checker.segment_free(state.q, q_goal) and (
+            margin <= 0.0 or checker.segment_free(state.q, q_goal, APPROACH_CHECK_RAD)
+        ):
             self.report.straight_moves += 1
             return np.vstack([state.q, q_goal])
         low, high = checker.joint_limits()
@@ -465,6 +527,14 @@ class Transfer:
         high = np.where(rolls, np.minimum(high, np.maximum(state.q, q_goal) + np.pi), high)
         try:
             path = rrt_connect(checker, state.q, q_goal, low, high, self.rng, max_iters=1500)
+            if margin > 0.0 and not all(
+                checker.segment_free(a, b, APPROACH_CHECK_RAD, check_start=False)
+                for a, b in itertools.pairwise(path)
+            ):  # a corner cut between the coarse checks: plan again, checking as finely
+                path = rrt_connect(
+                    checker, state.q, q_goal, low, high, self.rng, max_iters=1500,
+                    resolution=APPROACH_CHECK_RAD,
+                )  # fmt: skip
         except PlanningError as exc:
             where = np.round(goal.pos, 3).tolist()
             raise PlanningError(f"{arm} arm: no path to {where} ({exc})") from None
@@ -574,21 +644,43 @@ class Transfer:
                     mover = grasp.object
                     if mover == ref:
                         continue
-                    at_contact = {
-                        ref: self.now[ref],
-                        mover: self.now[ref]
-                        @ object_in_reference(action.trajectory[-1], grasp.ee_in_object),
-                    }
+                    path = [  # the follow's goals (:meth:`_object_goal`)
+                        above_table(
+                            self.now[ref] @ object_in_reference(ee, grasp.ee_in_object),
+                            self.boxes[mover].extent,
+                            self.table_z,
+                        )
+                        for ee in action.trajectory
+                    ]
+                    # Closed across a side face, as the follow closes it (not a put-down on
+                    # top of the reference, nor a gap too wide to close).
+                    pushed = (
+                        contact_normal(
+                            path, self.boxes[mover].extent, self.now[ref], self.boxes[ref].extent
+                        )
+                        is not None
+                    )
+                    if pushed:  # where the push will carry it (the follow's own lowering)
+                        path = lower_onto_table(path, self.boxes[mover].extent, self.table_z)
+                    at_contact = {ref: self.now[ref], mover: path[-1]}
                     partner = mover if obj == ref else ref
                     pose = at_contact[partner]
                     # Grown across the contact by the other hand's room, toward obj by how
-                    # much further than the demonstration saw it the contact is closed, and
-                    # not upward.
+                    # much further than the demonstration saw it the contact is closed, and,
+                    # for the steadied object's grasp where the partner is pushed at it across
+                    # the table, upward by the other hand's room: no fingertip of the steadying
+                    # hand may overhang the face the boxes meet at just above the pushed box,
+                    # where a box carried a few millimetres high (the grip's give, the person's
+                    # lift) catches it and the guard stops on the fingertip, short of the box.
                     facing = pose.rotation.T @ (at_contact[obj].pos - pose.pos)
                     grow = np.full(3, 2 * CONTACT_HAND_M)
                     grow[int(np.argmax(np.abs(facing[:2])))] = 2 * CONTACT_CLOSER_M
                     grow[2] = 0.0
-                    shell = box_shell(self.boxes[partner].extent + grow, TABLE_GRID_M)
+                    centre = np.zeros(3)
+                    if pushed and obj == ref:  # boxes stand upright: their z is the world's
+                        grow[2] = CONTACT_HAND_M
+                        centre[2] = CONTACT_HAND_M / 2
+                    shell = box_shell(self.boxes[partner].extent + grow, TABLE_GRID_M) + centre
                     body = self.boxes[obj].body_pose(at_contact[obj])
                     world = shell @ pose.rotation.T + pose.pos
                     out.append((world - body.pos) @ body.rotation)
@@ -697,14 +789,7 @@ class Transfer:
 
     def _object_goal(self, arm: str, reference: str, ee_in_ref: Pose, grasp: Grasp) -> Pose:
         goal = self._ref_pose(arm, reference) @ object_in_reference(ee_in_ref, grasp.ee_in_object)
-        # Nothing goes through the table the system sees: a put-down pose that tracker noise
-        # left a millimetre or two low is lifted onto the top.
-        extent = self.boxes[grasp.object].extent
-        half_z = 0.5 * float(np.abs(goal.rotation) @ extent @ np.array([0.0, 0.0, 1.0]))
-        low = self.table_z + PUT_DOWN_CLEARANCE_M - (goal.pos[2] - half_z)
-        if low > 0:
-            goal = Pose(goal.pos + np.array([0.0, 0.0, low]), goal.quat)
-        return goal
+        return above_table(goal, self.boxes[grasp.object].extent, self.table_z)
 
     def _carry(self, arm: str, action: Move, only: int | None = None) -> tuple[np.ndarray, int]:
         """Move the held object to its goal; a round one may arrive turned about its axis (the
@@ -760,6 +845,8 @@ class Transfer:
             contact = contact_normal(goals, *pair)
             press = CONTACT_PRESS_M if sensor is None else -CONTACT_GUARD_START_M
             goals = close_contact(goals, *pair, press=press)
+            if contact is not None:  # across the table: a slide, not the person's lift
+                goals = lower_onto_table(goals, pair[0], self.table_z)
             if sensor is not None and contact is not None:
                 guard_on = (sensor, contact[1])
         turns = list(enumerate(relaxed_yaw_options(state.pinch_in_object, state.held_round)))
