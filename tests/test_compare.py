@@ -98,3 +98,33 @@ def test_compare_reuses_an_earlier_run_and_pairs_the_trials(tmp_path):
 def test_compare_refuses_bad_learner_lists(tmp_path, learners, needle):
     proc = cli("compare", PICK, "--learners", learners, "--out", str(tmp_path / "c"))
     assert_one_line_error(proc, needle)
+
+
+class _Unlearnable:
+    """A learner that declares it can run anywhere but refuses every demonstration."""
+
+    name = "test-unlearnable"
+    needs: frozenset[str] = frozenset()
+    robots = None
+
+    def fit(self, demos, task):
+        from lfd_bench.exceptions import InvalidDemoFileError
+
+        raise InvalidDemoFileError("nothing to learn here")
+
+    def skill_from_dict(self, data, task):  # pragma: no cover - never fitted
+        raise AssertionError
+
+
+def test_a_learner_that_cannot_learn_fails_its_trials_and_the_others_still_run(tmp_path):
+    from lfd_bench.harness.compare import compare_learners
+    from lfd_bench.learners.base import register
+
+    register("test-unlearnable")(_Unlearnable)
+    summary = compare_learners(PICK, ["waypoint-replay", "test-unlearnable"], tmp_path / "c",
+                               trials=1, seed=3, split="fresh", workers=1, quiet=True)  # fmt: skip
+    by_learner = {t["learner"]: t for t in summary["trials"]}
+    assert by_learner["test-unlearnable"]["failure"] == "no skill: nothing to learn here"
+    assert by_learner["waypoint-replay"]["sim_steps"] > 0
+    stored = (tmp_path / "c" / "trials.jsonl").read_text().splitlines()
+    assert len(stored) == 2

@@ -40,6 +40,7 @@ from lfd_bench.harness.pipeline import (
     prepare_task,
     record_demos,
     resolve_seed,
+    store_unfit,
     summary_rows,
     trial_specs,
 )
@@ -350,14 +351,17 @@ def compare_learners(
     prepared = []
     for t in tasks:
         skills: dict[str, dict[str, Any]] = {}
+        unfit: dict[str, str] = {}
         for name in learners:
             v = verdicts[(t.id, name)]
             if not v.runs:
                 continue
             try:
+                # A declared learner that cannot learn these demonstrations fails its trials
+                # with the reason; an undeclared one that cannot is n/a.
                 p = prepare_task(
                     t, [name], master, out_dir, reuse=resume, demos=demos[t.id],
-                    libraries=libraries,
+                    libraries=libraries, tolerate_unfit=v.status != "try",
                 )  # fmt: skip
             except LfdBenchError as exc:
                 if v.status != "try":
@@ -365,8 +369,9 @@ def compare_learners(
                 na[t.id][name] = f"n/a: undeclared, fit failed ({exc})"
                 continue
             skills.update(p.skills)
+            unfit.update(p.unfit)
         used = {n: lib for n, lib in libraries.items() if n in skills}
-        prepared.append(Prepared(t, demos[t.id], skills, used))
+        prepared.append(Prepared(t, demos[t.id], skills, used, unfit))
     specs = [
         s
         for p in prepared
@@ -375,9 +380,11 @@ def compare_learners(
     adopted = _adopt(store, specs, reusable)
     if adopted and not quiet:
         print(f"reused {adopted} trials from {', '.join(map(str, reuse))}")
+    unfit_records = store_unfit(store, prepared, trials, master)
     results = run_trials(
         specs, store, workers, f"compare {target}", quiet, executor=executor, address=address
     )
+    results = sorted(results + unfit_records, key=lambda r: (r.task, r.learner, r.trial))
     summary = make_summary(master, split, summary_rows(prepared, results), results, suite)
     summary["comparison"] = comparison(results, learners, na, [t.id for t in tasks])
     summary["not_applicable"] = summary["comparison"]["not_applicable"]

@@ -54,6 +54,9 @@ class Prepared:
     demos: list[Demonstration]
     skills: dict[str, dict[str, Any]]
     libraries: dict[str, dict[str, Any]] = field(default_factory=dict)
+    unfit: dict[str, str] = field(default_factory=dict)
+    """Learners that could not learn from these demonstrations, with the reason (their trials
+    are recorded as failed, not run: a reproduction goes on with the other learners)."""
 
     @property
     def demo(self) -> Demonstration:
@@ -160,8 +163,13 @@ def prepare_task(
     reuse: bool = False,
     demos: list[Demonstration] | None = None,
     libraries: dict[str, dict[str, Any]] | None = None,
+    tolerate_unfit: bool = False,
 ) -> Prepared:
     """Demonstrate (as often as the script says) and fit each learner on all demonstrations.
+
+    With ``tolerate_unfit`` a learner whose ``fit`` refuses the demonstrations (a one-line
+    :class:`~lfd_bench.exceptions.LfdBenchError`: nothing it can learn) goes into
+    :attr:`Prepared.unfit` instead of stopping the run; without it the error propagates.
 
     With ``reuse`` (a resumed run) the run's own demonstrations and skills are read back instead,
     so the remaining trials use exactly what the first ones did; a fresh run records anew and
@@ -172,6 +180,7 @@ def prepare_task(
     if libraries is None:
         libraries = fit_libraries(learners, task.suite, {task.id: demos}, out_dir, reuse)
     skills = {}
+    unfit: dict[str, str] = {}
     for name in learners:
         path = out_dir / "skills" / f"{safe_name(task.id)}.{name}.json"
         library = libraries.get(name)
@@ -181,11 +190,48 @@ def prepare_task(
             skill = load_skill(skill_file, name, task, library)
             save_skill(skill, name, task, path)
         else:
-            skill = fit(get_learner(name), demos, task, library)
+            try:
+                skill = fit(get_learner(name), demos, task, library)
+            except LfdBenchError as exc:
+                if not tolerate_unfit:
+                    raise
+                unfit[name] = str(exc)
+                continue
             save_skill(skill, name, task, path)
         skills[name] = skill.to_dict()
     used = {n: lib for n, lib in libraries.items() if n in learners}
-    return Prepared(task, demos, skills, used)
+    return Prepared(task, demos, skills, used, unfit)
+
+
+def unfit_results(prepared: Prepared, trials: int, master_seed: int) -> list[TrialResult]:
+    """The trials of learners that learnt nothing, as failed records naming why (no plan)."""
+    return [
+        TrialResult(
+            prepared.task.id,
+            name,
+            i,
+            trial_seed(master_seed, i),
+            False,
+            f"no skill: {reason}",
+            {"plan_found": 0.0},
+            0,
+            0.0,
+        )  # fmt: skip
+        for name, reason in prepared.unfit.items()
+        for i in range(trials)
+    ]
+
+
+def store_unfit(store: TrialStore, prepared: list[Prepared], trials: int | None, master: int
+                ) -> list[TrialResult]:  # fmt: skip
+    """Record the unfit learners' trials (once: a resumed run has them already)."""
+    out = []
+    for p in prepared:
+        for r in unfit_results(p, trials or p.task.trials_paper, master):
+            if r.key not in store.done_keys:
+                store.append(r)
+            out.append(r)
+    return out
 
 
 def trial_specs(
@@ -336,10 +382,18 @@ def reproduce_suite(
     libraries = fit_libraries(learners, suite_name, demos, out_dir, resume)
     prepared = [
         prepare_task(
-            t, learners, master, out_dir, reuse=resume, demos=demos[t.id], libraries=libraries
-        )
+            t,
+            learners,
+            master,
+            out_dir,
+            reuse=resume,
+            demos=demos[t.id],
+            libraries=libraries,
+            tolerate_unfit=True,
+        )  # fmt: skip
         for t in tasks
     ]
+    unfit = store_unfit(store, prepared, trials, master)
     specs = [
         s
         for p in prepared
@@ -354,6 +408,7 @@ def reproduce_suite(
         executor=executor,
         address=address,
     )
+    results = sorted(results + unfit, key=lambda r: (r.task, r.learner, r.trial))
     rows = summary_rows(prepared, results)
     summary = make_summary(master, split, rows, results, suite_name)
     store.write_summary(summary, json_path)
