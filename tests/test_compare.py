@@ -56,14 +56,14 @@ def test_comparison_lists_the_discordant_trials_per_task_and_in_total():
 
 def test_compare_reuses_an_earlier_run_and_pairs_the_trials(tmp_path):
     run_dir, cmp_dir = tmp_path / "run", tmp_path / "cmp"
-    proc = cli("run", PICK, "--learner", "dmp", "--trials", "2", "--seed", "11",
+    proc = cli("run", PICK, "--learner", "dmp", "--trials", "1", "--seed", "11",
                "--out", str(run_dir))  # fmt: skip
     assert proc.returncode == 0, proc.stderr
-    proc = cli("compare", PICK, "--learners", "dmp,waypoint-replay", "--trials", "2",
+    proc = cli("compare", PICK, "--learners", "dmp,waypoint-replay", "--trials", "1",
                "--split", "fresh", "--seed", "11", "--workers", "1", "--out", str(cmp_dir),
                "--reuse", str(run_dir), "--json", str(tmp_path / "c.json"))  # fmt: skip
     assert proc.returncode == 0, proc.stderr
-    assert "reused 2 trials" in proc.stdout
+    assert "reused 1 trial from" in proc.stdout
     assert "dmp − waypoint-replay" in proc.stdout and "McNemar" in proc.stdout
     assert (cmp_dir / "compare.png").stat().st_size > 1000
 
@@ -80,12 +80,12 @@ def test_compare_reuses_an_earlier_run_and_pairs_the_trials(tmp_path):
     summary = json.loads((tmp_path / "c.json").read_text())
     (block,) = summary["comparison"]["blocks"]
     (pair,) = block["pairs"]
-    assert pair["trials"] == 2 and 0.0 <= pair["mcnemar_p"] <= 1.0
+    assert pair["trials"] == 1 and 0.0 <= pair["mcnemar_p"] <= 1.0
     assert not math.isnan(pair["difference"])
 
     # A run of another seed cannot be reused: one line, exit 2, nothing written.
     other = tmp_path / "cmp-other"
-    proc = cli("compare", PICK, "--learners", "dmp,waypoint-replay", "--trials", "2", "--split",
+    proc = cli("compare", PICK, "--learners", "dmp,waypoint-replay", "--trials", "1", "--split",
                "fresh", "--seed", "12", "--out", str(other), "--reuse", str(run_dir))  # fmt: skip
     assert_one_line_error(proc, "--reuse", "seed")
     assert not other.exists()

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from lfd_bench.harness.check import baseline_from_trials, compare_with_baseline
-from lfd_bench.harness.pipeline import reproduce_suite, trial_specs
+from lfd_bench.harness.pipeline import trial_specs
 from lfd_bench.harness.runner import run_trials
 from lfd_bench.harness.store import TrialStore
 from lfd_bench.harness.trial import prepare, run_trial, trial_seed
@@ -106,20 +106,22 @@ def test_workers_do_not_change_results_and_resume_loses_nothing(pick_prepared, t
     assert kept[:2] == lines[:2] and len(kept) == 3
 
 
-def test_check_passes_on_delivered_outcomes_and_fails_on_inflated_ones(tmp_path):
-    summary = reproduce_suite(
-        "kinesthetic",
-        tmp_path / "run",
-        trials=4,
-        seed=None,
-        split="paper",
-        workers=2,
-        resume=False,
-        perception="oracle",
-        quiet=True,
-    )
-    trials = summary["trials"]
-    honest = baseline_from_trials("kinesthetic", "paper", summary["seed"], trials)
+def test_check_passes_on_delivered_outcomes_and_fails_on_inflated_ones():
+    """The rule on the outcomes a kinesthetic split delivers (the paper split's waypoint
+    replay fails every moved trial, dmp passes; recorded in the committed baseline), against
+    themselves and against a baseline claiming every trial passed. The rerun itself is the CLI
+    test below and tests/test_regression.py."""
+    from lfd_bench.harness.check import load_baseline
+    from lfd_bench.harness.regression import baseline_files
+
+    (path,) = [p for p in baseline_files(None) if p.stem == "kinesthetic"]
+    delivered = load_baseline(path)
+    trials = [
+        {"task": e["task"], "learner": e["learner"], **o}
+        for e in delivered["results"]
+        for o in e["outcomes"]
+    ]
+    honest = baseline_from_trials("kinesthetic", "paper", delivered["seed"], trials)
     assert compare_with_baseline(trials, honest).ok
     inflated = json.loads(json.dumps(honest))  # every trial a success
     for entry in inflated["results"]:
@@ -127,7 +129,7 @@ def test_check_passes_on_delivered_outcomes_and_fails_on_inflated_ones(tmp_path)
         for outcome in entry["outcomes"]:
             outcome.update(success=True, failure=None)
     drops = sum(not t["success"] for t in trials)
-    assert drops >= 6, "waypoint replay should fail 6 of its 8 trials: a significant drop"
+    assert drops >= 6, "waypoint replay fails its moved trials: a significant drop"
     report = compare_with_baseline(trials, inflated)
     assert not report.ok
     assert len(report.flips) == drops

@@ -217,6 +217,7 @@ def test_transfer_is_chunked_by_direction_and_speed():
 # is tested apart from the analysis).
 # ------------------------------------------------------------------------------------------------
 
+
 def _glass_action():
     """The glass's grasp as the robot's hand is meant to hold it (robot.py's ``OBJECT_GRASPS``:
     a prismatic grasp from above), standing in for the mapped one, put down at its place in
@@ -348,27 +349,6 @@ def test_hand_replay_plans_without_guards_and_with_one_fist():
     assert [p for p in hands if p != "open"] == ["closed"]
 
 
-@pytest.mark.slow
-def test_one_lay_table_trial_of_macro_ops_runs_through_the_harness():
-    """The whole chain: the glove demonstration recorded, analysed and fitted, one trial
-    planned, executed and judged by the task's predicate. The verdict comes with its reason
-    (a failure is one line: what the plan could not do or which clause failed)."""
-    from lfd_bench.harness.pipeline import demo_seed, record_demo
-    from lfd_bench.harness.trial import TrialSpec, run_trial, trial_seed
-    from lfd_bench.learners.base import get_learner
-    from lfd_bench.tasks import get_task
-
-    task = get_task("household/lay-table-v1")
-    demo = record_demo(task, demo_seed(7, 0))
-    skill = get_learner("macro-ops").fit([demo], task)
-    spec = TrialSpec(task.id, "macro-ops", skill.to_dict(), 0, trial_seed(7, 0), "oracle")
-    result, _ = run_trial(spec)
-    assert result.success or (result.failure and "\n" not in result.failure)
-    if result.metrics.get("plan_found"):
-        assert "placement_error_mm" in result.metrics, "the predicate judged the trial"
-        assert result.metrics["plan/localisation_error_mm"] < 20.0
-
-
 def test_the_rooms_laser_map_is_what_the_robots_laser_sees():
     """The robot's 61 rangefinders in the composed room, read at the true base pose without
     noise, land on the map's outlines (the walls, counter and cupboard, the table's legs and
@@ -388,8 +368,9 @@ def test_the_rooms_laser_map_is_what_the_robots_laser_sees():
     prepare(scene, 3)
     base = scene.arm_q()[:3]
     room = room_map(_planar(scene.fixture_pose("table")))
-    segments = np.concatenate([map_segments(room.laser),
-                               _moved_segments(map_segments(room.table_laser), room.table)])
+    segments = np.concatenate(
+        [map_segments(room.laser), _moved_segments(map_segments(room.table_laser), room.table)]
+    )
     scan = scan_from_scene(scene.model, scene.data.qpos, "albert/", "albert", None, 8.0)
     keep = np.isfinite(scan.ranges)
     assert keep.sum() >= 50

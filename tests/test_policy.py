@@ -31,20 +31,12 @@ def test_a_policy_runs_on_every_task_of_a_suite_and_doing_nothing_never_succeeds
     assert proc.returncode == 0, proc.stderr
     (record,) = [json.loads(x) for x in (tmp_path / "r" / "trials.jsonl").read_text().splitlines()]
     assert record["learner"] == f"policy:{HOLD}"
+    # Trial 0 of master seed 3 is the trial every learner gets (same placement, same noise).
+    assert record["seed"] == trial_seed(3, 0)
     assert record["success"] is False and record["failure"]
     assert record["metrics"]["execution_time_s"] > 0
     summary = json.loads((tmp_path / "r" / "summary.json").read_text())
     assert summary["results"][0]["successes"] == 0
-
-
-def test_a_policy_trial_has_the_learners_trial_seed(tmp_path):
-    """Trial i of master seed S is the same trial for a policy as for any learner (the seed
-    that fixes placement and perception noise)."""
-    proc = cli("run", "kinesthetic/pick-place-block-v1", "--policy", HOLD, "--trials", "2",
-               "--seed", "8", "--out", str(tmp_path / "p"))  # fmt: skip
-    assert proc.returncode == 0, proc.stderr
-    records = [json.loads(x) for x in (tmp_path / "p" / "trials.jsonl").read_text().splitlines()]
-    assert sorted(r["seed"] for r in records) == sorted(trial_seed(8, i) for i in range(2))
 
 
 def test_a_broken_policy_fails_its_trials_with_the_reason(tmp_path):

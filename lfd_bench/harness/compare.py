@@ -379,7 +379,7 @@ def compare_learners(
     ]
     adopted = _adopt(store, specs, reusable)
     if adopted and not quiet:
-        print(f"reused {adopted} trials from {', '.join(map(str, reuse))}")
+        print(f"reused {adopted} trial{'s' * (adopted != 1)} from {', '.join(map(str, reuse))}")
     unfit_records = store_unfit(store, prepared, trials, master)
     results = run_trials(
         specs, store, workers, f"compare {target}", quiet, executor=executor, address=address
