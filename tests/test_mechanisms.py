@@ -72,8 +72,12 @@ def test_hand_segment_commands_a_named_posture():
 
 def _mobile_ur5_scene() -> Scene:
     robot = register_robot(
-        replace(UR5_2F85, name="ur5_mobile_test", base=MobileBaseSpec(),
-                home=(0.0, 0.0, 0.0, *UR5_2F85.home))  # fmt: skip
+        replace(
+            UR5_2F85,
+            name="ur5_mobile_test",
+            base=MobileBaseSpec(),
+            home=(0.0, 0.0, 0.0, *UR5_2F85.home),
+        )  # fmt: skip
     )
     task = replace(get_task(PICK), robot=robot.name, id="kinesthetic/mobile-pick-test-v1")
     return Scene(task)
