@@ -359,16 +359,20 @@ def reproduce_suite(
     quiet: bool = False,
     executor: str = "process",
     address: str | None = None,
+    only: tuple[set[str], set[str]] | None = None,
 ) -> dict[str, Any]:
     """Rerun a paper's experiments: every task, every learner of its comparison (trials on
-    ``executor``, see :func:`~lfd_bench.harness.runner.run_trials`)."""
+    ``executor``, see :func:`~lfd_bench.harness.runner.run_trials`); ``only`` = (task ids,
+    learners) narrows it to those (a baseline that records a part of a suite is checked on that
+    part)."""
     suite = load(suite_name)
     master = resolve_seed(suite, split, seed)
-    tasks = [get_task(t) for t in registry().ids(suite_name)]
+    tasks = [get_task(t) for t in registry().ids(suite_name) if only is None or t in only[0]]
+    learners = [n for n in suite.learners if only is None or n in only[1]]
     config = {
         "suite": suite_name,
         "tasks": [t.id for t in tasks],
-        "learners": list(suite.learners),
+        "learners": learners,
         "seed": master,
         "split": split,
         "perception": perception,
@@ -378,7 +382,6 @@ def reproduce_suite(
     for path in (out_dir / "demos", out_dir / "skills"):
         path.mkdir(parents=True, exist_ok=True)
     demos = record_demos(tasks, master, out_dir, workers, resume, quiet)
-    learners = list(suite.learners)
     libraries = fit_libraries(learners, suite_name, demos, out_dir, resume)
     prepared = [
         prepare_task(

@@ -72,6 +72,11 @@ def run_check(
                 resume=resume,
                 executor=executor,
                 address=address,
+                # Only what the baseline records (a suite's baseline records all of it).
+                only=(
+                    {r["task"] for r in baseline["results"]},
+                    {r["learner"] for r in baseline["results"]},
+                ),
             )
         report = compare_with_baseline(summary["trials"], baseline)
         print(f"{baseline['suite']} against {path}:")
