@@ -803,6 +803,10 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     previous = _install_sigterm()
     try:
+        if getattr(args, "executor", None) == "ray":  # before any demonstration is recorded
+            from lfd_bench.harness.ray_executor import check_address
+
+            check_address(args.address)
         return COMMANDS[args.command](args)
     except LfdBenchError as exc:
         print(f"lfd-bench: error: {exc}", file=sys.stderr)

@@ -82,3 +82,13 @@ def test_ray_records_equal_the_pools_and_a_killed_worker_loses_nothing(tmp_path)
     assert len(lines) == len(specs), "a trial was lost or written twice"
     assert _records(on_ray) == _records(serial)
     assert all(r.failure is None or "worker lost" not in r.failure for r in on_ray)
+
+
+def test_a_ray_address_nobody_answers_is_one_line_and_writes_nothing(tmp_path):
+    from test_cli import assert_one_line_error, cli
+
+    out = tmp_path / "r"
+    proc = cli("run", PICK, "--learner", "waypoint-replay", "--executor", "ray",
+               "--address", "127.0.0.1:1", "--out", str(out))  # fmt: skip
+    assert_one_line_error(proc, "--address 127.0.0.1:1", "no Ray cluster answers")
+    assert not out.exists()

@@ -30,7 +30,7 @@ from lfd_bench.exceptions import InvalidArgumentError
 from lfd_bench.harness.results import TrialResult
 from lfd_bench.harness.trial import TrialSpec
 
-__all__ = ["RAY_TASK_NAME", "ray_results"]
+__all__ = ["RAY_TASK_NAME", "check_address", "ray_results"]
 
 RAY_TASK_NAME = "lfd_bench_trial"
 """Name of the Ray task (its workers show as ``ray::lfd_bench_trial`` while they run one)."""
@@ -53,11 +53,33 @@ def _run(spec: TrialSpec) -> TrialResult:
     return safe_trial(spec)
 
 
+def check_address(address: str | None) -> None:
+    """Refuse a ``HOST:PORT`` nobody listens on at once, with one line: Ray itself would retry
+    for a minute or more before giving up. (``auto`` and None are left to Ray.)"""
+    import socket
+
+    _ray()
+    if address is None or address == "auto":
+        return
+    host, sep, port = address.rpartition(":")
+    if not sep or not host or not port.isdigit():
+        raise InvalidArgumentError(f"--address {address!r}: expected auto or HOST:PORT")
+    try:
+        with socket.create_connection((host, int(port)), timeout=3.0):
+            pass
+    except OSError as exc:
+        raise InvalidArgumentError(
+            f"--address {address}: no Ray cluster answers there ({exc.strerror or exc})"
+        ) from None
+
+
 @contextmanager
 def _connected(address: str | None, workers: int) -> Iterator[Any]:
     """Join ``address``, or start a local instance of ``workers`` CPUs; leave it as found."""
     ray = _ray()
     started = not ray.is_initialized()
+    if started:
+        check_address(address)
     if started:
         env = {"env_vars": {"MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl")}}
         options: dict[str, Any] = {"include_dashboard": False, "log_to_driver": False,
