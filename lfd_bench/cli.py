@@ -567,7 +567,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     from lfd_bench.harness.report import write_report
     from lfd_bench.harness.runner import run_trials
     from lfd_bench.harness.store import TrialStore
-    from lfd_bench.learners.base import get_learner
+    from lfd_bench.learners.base import get_learner, read_skill_file
     from lfd_bench.suites import load
     from lfd_bench.tasks import get_task
 
@@ -579,6 +579,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
             raise InvalidArgumentError("--skill belongs to learners, not --policy")
     else:
         get_learner(args.learner)
+        if args.skill:  # a wrong file fails here, before demonstrations are recorded
+            read_skill_file(args.skill, args.learner, task)
     name = policy_label(args.policy) if args.policy else args.learner
     figures = suite.figure_writer() if args.plots else None
     _check_json_target(args.json)

@@ -8,7 +8,10 @@ import sys
 
 import pytest
 
+from lfd_bench.learners.base import get_learner, save_skill, skill_from_dict
+
 PICK = "kinesthetic/pick-place-block-v1"
+POUR = "kinesthetic/pour-water-v1"
 
 
 def cli(*args: str, cwd=None) -> subprocess.CompletedProcess:
@@ -78,23 +81,22 @@ def test_bad_input_gives_one_line_and_exit_2(tmp_path, args, needles):
     assert_one_line_error(cli(*args, cwd=tmp_path), *needles)
 
 
-def test_corrupt_demo_and_foreign_skill(tmp_path):
+def test_corrupt_demo_and_foreign_skill(tmp_path, pick_prepared):
     (tmp_path / "bad.npz").write_bytes(b"PK\x03\x04 not really a zip")
     assert_one_line_error(
         cli("fit", "bad.npz", "--learner", "dmp", "--out", "s.json", cwd=tmp_path),
         "bad.npz",
         "not a valid demonstration file",
     )
-    proc = cli(
-        "demo", "kinesthetic/pour-water-v1", "--seed", "1", "--out", "pour.npz", cwd=tmp_path
-    )
-    assert proc.returncode == 0, proc.stderr
-    proc = cli("fit", "pour.npz", "--learner", "dmp", "--out", "pour.json", cwd=tmp_path)
-    assert proc.returncode == 0, proc.stderr
+    # A skill learnt for the pick-place task, offered to the pour task.
+    task = pick_prepared.task
+    skill = skill_from_dict(get_learner("dmp"), pick_prepared.skills["dmp"], task)
+    save_skill(skill, "dmp", task, tmp_path / "pick.json")
     assert_one_line_error(
-        cli("run", PICK, "--learner", "dmp", "--skill", "pour.json", "--out", "r", cwd=tmp_path),
-        "learnt for 'kinesthetic/pour-water-v1'",
+        cli("run", POUR, "--learner", "dmp", "--skill", "pick.json", "--out", "r", cwd=tmp_path),
+        f"learnt for {PICK!r}",
     )
+    assert not (tmp_path / "r" / "trials.jsonl").exists()
 
 
 def test_run_writes_results_and_refuses_to_overwrite(tmp_path):

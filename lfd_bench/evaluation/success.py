@@ -30,17 +30,32 @@ def predicate(fn: Predicate) -> Predicate:
     return fn
 
 
+def judges_contacts(fn: Predicate) -> Predicate:
+    """Mark a predicate that judges what touched what (:attr:`Scene.object_touched`,
+    ``robot_touched``, ``hand_touched``: an item on the floor, the robot against the furniture).
+    The scene logs contacts at every 25 Hz trace sample only for such a predicate: the log is a
+    Python loop over the contacts, which every other task would pay for nothing."""
+    fn.judges_contacts = True  # type: ignore[attr-defined]
+    return fn
+
+
 def per_step_impacts(fn: Predicate) -> Predicate:
     """Mark a predicate that judges impacts (:attr:`Scene.object_peak_force`): the executor then
-    logs contact forces at every physics step, not only at the 25 Hz trace samples (it costs
-    tens of microseconds a step, so only the tasks that need it pay)."""
+    logs the contact forces on the objects at every physics step, not only at the trace samples
+    (tens of microseconds a step, so only the tasks that need it pay). Implies
+    :func:`judges_contacts`."""
     fn.per_step_impacts = True  # type: ignore[attr-defined]
-    return fn
+    return judges_contacts(fn)
 
 
 def wants_impacts(name: str) -> bool:
     """Does the registered predicate ``name`` judge per-step impacts?"""
     return bool(getattr(_PREDICATES.get(name), "per_step_impacts", False))
+
+
+def wants_contacts(name: str) -> bool:
+    """Does the registered predicate ``name`` judge what touched what?"""
+    return bool(getattr(_PREDICATES.get(name), "judges_contacts", False))
 
 
 def inside_site(scene: Scene, site: str, point: np.ndarray) -> bool:

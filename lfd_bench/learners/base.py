@@ -198,6 +198,19 @@ def load_skill(
 ) -> Skill:
     """Read a skill file, checking it was learnt by ``learner`` for ``task``."""
     path = Path(path)
+    doc = read_skill_file(path, learner, task)
+    try:
+        return skill_from_dict(get_learner(learner), doc["skill"], task, library)
+    except (KeyError, TypeError, ValueError) as exc:
+        raise InvalidSkillFileError(
+            f"{path}: malformed skill ({type(exc).__name__}: {exc})"
+        ) from None
+
+
+def read_skill_file(path: str | Path, learner: str, task: TaskSpec) -> dict[str, Any]:
+    """A skill file's document, its header checked (format, ``learner``, ``task``): cheap, so a
+    run can refuse a wrong file before it records demonstrations or writes anything."""
+    path = Path(path)
     doc = _read_json(path, InvalidSkillFileError, "skill")
     if not isinstance(doc, dict) or not {"format", "learner", "task", "skill"} <= set(doc):
         raise InvalidSkillFileError(
@@ -215,12 +228,7 @@ def load_skill(
         raise InvalidSkillFileError(
             f"{path}: skill is from learner {doc['learner']!r}, not {learner!r}"
         )
-    try:
-        return skill_from_dict(get_learner(learner), doc["skill"], task, library)
-    except (KeyError, TypeError, ValueError) as exc:
-        raise InvalidSkillFileError(
-            f"{path}: malformed skill ({type(exc).__name__}: {exc})"
-        ) from None
+    return doc
 
 
 # ------------------------------------------------------------------------------------------------

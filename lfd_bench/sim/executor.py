@@ -31,7 +31,6 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 
-from lfd_bench.evaluation.success import wants_impacts
 from lfd_bench.exceptions import InvalidPlanError, PhysicsUnstableError
 from lfd_bench.planning.plan import ArmSegment, GuardedSegment, HandSegment, Plan, Segment
 from lfd_bench.sim.scene import Scene
@@ -80,7 +79,7 @@ class Executor:
         self.dt = scene.model.opt.timestep
         self._trace_every = max(1, int(round(1.0 / (TRACE_HZ * self.dt))))
         self._integral: IntegralAction | None = scene.integral_action()
-        self._impacts = wants_impacts(scene.task.success)
+        self._impacts = scene.logs_impacts
         """Log contact forces on the objects every physics step (the task's predicate judges
         impacts, :func:`~lfd_bench.evaluation.success.per_step_impacts`)."""
 

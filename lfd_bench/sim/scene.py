@@ -256,6 +256,15 @@ class Scene:
         self.geom_object = np.full(m.ngeom, -1, dtype=int)
         """Index into :attr:`rigid_names` of the object each geom belongs to, -1 for others."""
         self.rigid_names = [o.name for o in task.rigid_objects]
+        from lfd_bench.evaluation import success  # it imports this module
+
+        self.logs_contacts = success.wants_contacts(task.success)
+        """Log what touched what at every trace sample only where the task's predicate judges it
+        (:func:`~lfd_bench.evaluation.success.judges_contacts`): the log is a Python loop over
+        the contacts, which every other task would pay for nothing."""
+        self.logs_impacts = success.wants_impacts(task.success)
+        """Log the contact forces on the objects at every physics step (the predicate judges
+        impacts, :func:`~lfd_bench.evaluation.success.per_step_impacts`)."""
         for i, name in enumerate(self.rigid_names):
             self.geom_object[m.geom_bodyid == m.body(f"{name}/body").id] = i
         # Objects with an ``inside`` site are containers; visits are sampled for each of them.
@@ -397,7 +406,8 @@ class Scene:
         a, b = self.geom_arm[d.contact.geom[: d.ncon]].T
         if np.any((a >= 0) & (b >= 0) & (a != b)):
             self.arm_contacts += 1
-        self._log_contacts()
+        if self.logs_contacts:
+            self._log_contacts()
 
     def track_impacts(self) -> None:
         """Raise each object's :attr:`object_peak_force` to this physics step's summed contact

@@ -30,6 +30,7 @@ import numpy as np
 from lfd_bench.evaluation.success import (
     Outcome,
     hands_released,
+    judges_contacts,
     per_step_impacts,
     predicate,
     tilt_deg,
@@ -144,6 +145,7 @@ def table_laid(
 
 
 @predicate
+@judges_contacts
 def groceries_unpacked(
     scene: Scene,
     items: list[str],
