@@ -526,6 +526,9 @@ def _print_table(summary: dict[str, Any], suite: str) -> None:
         said = f" (paper: {paper[0]}–{paper[1]} cm)" if paper else ""
         print(f"objects started {100 * low:.1f}–{100 * high:.1f} cm from where they were "
               f"demonstrated{said}")  # fmt: skip
+    notes = [n for r in summary["results"] for n in r.get("fit_notes") or ()]
+    if notes:
+        print("\n" + "\n".join(notes))
     failures = format_failures(summary["results"])
     if failures:
         print("\n" + failures)

@@ -46,6 +46,22 @@ SPLITS = ("paper", "fresh")
 
 
 @dataclass(frozen=True)
+class FitReport:
+    """What a suite says about one learner's fit on a task's demonstrations
+    (:attr:`~lfd_bench.suites.Suite.fit_report`): float ``metrics`` for the table row (keys
+    named ``fit/...`` by convention), ``notes`` (lines printed under the table) and the
+    ``files`` it wrote into the run folder (relative to it)."""
+
+    metrics: dict[str, float] = field(default_factory=dict)
+    notes: tuple[str, ...] = ()
+    files: tuple[str, ...] = ()
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"metrics": dict(self.metrics), "notes": list(self.notes),
+                "files": list(self.files)}  # fmt: skip
+
+
+@dataclass(frozen=True)
 class Prepared:
     """A task ready for trials: its demonstrations, one skill per learner, and the shared
     library each library-fitting learner's skill was made with."""
@@ -57,6 +73,9 @@ class Prepared:
     unfit: dict[str, str] = field(default_factory=dict)
     """Learners that could not learn from these demonstrations, with the reason (their trials
     are recorded as failed, not run: a reproduction goes on with the other learners)."""
+    fit_reports: dict[str, FitReport] = field(default_factory=dict)
+    """The suite's report on each learner's fit (:attr:`~lfd_bench.suites.Suite.fit_report`),
+    for the learners it reports on."""
 
     @property
     def demo(self) -> Demonstration:
@@ -200,7 +219,25 @@ def prepare_task(
             save_skill(skill, name, task, path)
         skills[name] = skill.to_dict()
     used = {n: lib for n, lib in libraries.items() if n in learners}
-    return Prepared(task, demos, skills, used, unfit)
+    return Prepared(
+        task, demos, skills, used, unfit, fit_reports(task, list(skills), demos, out_dir)
+    )
+
+
+def fit_reports(
+    task: TaskSpec, learners: list[str], demos: list[Demonstration], out_dir: Path
+) -> dict[str, FitReport]:
+    """The task's suite's report on each fitted learner (none where the suite has no
+    :attr:`~lfd_bench.suites.Suite.fit_report` or says nothing for a learner)."""
+    reporter = get_suite(task.suite).fit_reporter()
+    if reporter is None or not demos:
+        return {}
+    out = {}
+    for name in learners:
+        report = reporter(task, name, demos, out_dir)
+        if report is not None:
+            out[name] = report
+    return out
 
 
 def unfit_results(prepared: Prepared, trials: int, master_seed: int) -> list[TrialResult]:
@@ -299,6 +336,11 @@ def summary_rows(prepared: list[Prepared], results: list[TrialResult]) -> list[d
         row["paper"] = paper_numbers(task, row["learner"])
         demos = by_task[row["task"]].demos
         row["metrics"].update(demo_metrics(demos))
+        report = by_task[row["task"]].fit_reports.get(row["learner"])
+        if report is not None:
+            row["metrics"].update(report.metrics)
+            row["fit_notes"] = list(report.notes)
+            row["fit_files"] = list(report.files)
         group = [r for r in results if r.task == row["task"] and r.learner == row["learner"]]
         # Counts are added up over trials, not averaged: plans found (every trial records
         # whether its skill made a plan) and whatever else the suite counts.

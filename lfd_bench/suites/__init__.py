@@ -95,11 +95,25 @@ class Suite:
     (called as ``function(prepared, spec, out_dir) -> list[Path]``)."""
     extra: dict[str, Any] = field(default_factory=dict)
     """Anything else a suite wants to carry (its own documentation, interface names)."""
+    fit_report: str | None = None
+    """``module:function`` reporting what a learner's fit made of a task's demonstrations
+    (how well it segmented them, recognised what ...: properties of the fit, not of a trial),
+    called after each fit as ``function(task, learner, demos, out_dir)`` and returning a
+    :class:`~lfd_bench.harness.pipeline.FitReport` (its metrics join the task's table row,
+    its notes are printed under the table, its files go into the run folder) or None (nothing
+    to report for that learner: its cells stay blank)."""
 
     def figure_writer(self) -> Figures | None:
         if self.figures is None:
             return None
         module, _, name = self.figures.partition(":")
+        return getattr(importlib.import_module(module), name)
+
+    def fit_reporter(self) -> Callable[..., Any] | None:
+        """The function :attr:`fit_report` names, or None."""
+        if self.fit_report is None:
+            return None
+        module, _, name = self.fit_report.partition(":")
         return getattr(importlib.import_module(module), name)
 
 
@@ -122,9 +136,7 @@ def suites() -> dict[str, Suite]:
     """Every suite, built-in and from entry points; refuses two suites of one name."""
     found: dict[str, Suite] = {}
     candidates = [importlib.import_module(m).SUITE for m in BUILTIN]
-    candidates += [
-        _from_entry_point(ep) for ep in metadata.entry_points(group=ENTRY_POINT_GROUP)
-    ]
+    candidates += [_from_entry_point(ep) for ep in metadata.entry_points(group=ENTRY_POINT_GROUP)]
     for suite in candidates:
         if suite.name in found:
             raise LfdBenchError(f"two suites are named {suite.name!r}")

@@ -29,7 +29,15 @@ SUITE = Suite(
         # macro-ops plan: metres the platform drove (plan info ``drive_m``).
         MetricColumn("plan/drive_m", "Drive", None, ".1f", "m"),
         MetricColumn("execution_time_s", "Execution", None, ".1f", "s"),
+        # The fit's analysis of the demonstration (learner/fit_report.py; hand-replay has none):
+        # true grasps whose grasp and release were both found within 0.15 s (over true plus
+        # spurious segments), grasp types recognised of the matched grasps (the confusion
+        # matrix goes to fit/<task>.macro-ops.grasp_types.txt), the supervisor's corrections.
+        MetricColumn("fit/segmentation", "Segments", None, ".0%"),
+        MetricColumn("fit/grasp_accuracy", "Grasp types", None, ".0%"),
+        MetricColumn("fit/corrections", "Corrections", None, ".0f"),
     ),
+    fit_report="lfd_bench.suites.household.learner.fit_report:report",
     modules=(
         "lfd_bench.suites.household.robot",
         "lfd_bench.suites.household.predicates",

@@ -32,7 +32,12 @@ from lfd_bench.suites.household.learner.grasp_phases import (
     place_contact,
     static_window,
 )
-from lfd_bench.suites.household.learner.grasp_types import Classified, classify, contact_pattern
+from lfd_bench.suites.household.learner.grasp_types import (
+    PROTOTYPE_CLASSIFIER,
+    Classified,
+    GraspClassifier,
+    contact_pattern,
+)
 from lfd_bench.suites.household.learner.preprocess import Preprocessed, preprocess
 from lfd_bench.suites.household.learner.segmentation import GraspInterval, segment
 
@@ -123,6 +128,8 @@ class Analysis:
     pre: Preprocessed
     actions: tuple[ActionAnalysis, ...]
     surfaces: tuple[Support, ...] = field(default_factory=tuple)
+    classifier: GraspClassifier = PROTOTYPE_CLASSIFIER
+    """What named the grasp types (a re-analysis of corrected segments uses it again)."""
 
 
 def _rest_pose(s: Stream, t0: float, t1: float, nearest: float) -> np.ndarray | None:
@@ -203,9 +210,10 @@ def analyse_interval(
     obj: str | None = None,
     fingertips: Fk | None = None,
     palm_of: Callable[[np.ndarray], np.ndarray] | None = None,
+    classifier: GraspClassifier = PROTOTYPE_CLASSIFIER,
 ) -> ActionAnalysis:
     """The per-grasp stages on one interval; ``grasp_type``/``obj`` override the system's own
-    hypotheses (a supervisor's correction)."""
+    hypotheses (a supervisor's correction); ``classifier`` names the grasp type."""
     phases = tuple(grasp_phases(pre, interval))
     t0, t1 = static_window(list(phases), interval)
     # leave the grip's build-up out: the type is the posture the hand settled in
@@ -218,7 +226,7 @@ def analyse_interval(
     wrist = _mean(pre.wrist, pre.t, interval.t_grasp, interval.t_grasp + GRASP_POSE_S)
     wrist[3:] /= np.linalg.norm(wrist[3:])
     contacts = contact_pattern(forces)
-    classified = classify(glove, contacts)
+    classified = classifier.classify(glove, contacts)
     gtype = grasp_type or classified.grasp_type
     poses = object_poses(pre, interval.t_grasp, interval.t_release)
     name = obj if obj is not None else moved_object(poses)
@@ -258,16 +266,17 @@ def analyse_intervals(
     objects: Sequence[str | None] | None = None,
     fingertips: Fk | None = None,
     palm_of: Callable[[np.ndarray], np.ndarray] | None = None,
+    classifier: GraspClassifier = PROTOTYPE_CLASSIFIER,
 ) -> Analysis:
     """Analyse given intervals (found or corrected), with optional per-interval overrides."""
     n = len(intervals)
     types = list(grasp_types) if grasp_types is not None else [None] * n
     objs = list(objects) if objects is not None else [None] * n
     actions = tuple(
-        analyse_interval(pre, iv, surfaces, gt, ob, fingertips, palm_of)
+        analyse_interval(pre, iv, surfaces, gt, ob, fingertips, palm_of, classifier)
         for iv, gt, ob in zip(intervals, types, objs, strict=True)
     )
-    return Analysis(pre, actions, tuple(surfaces))
+    return Analysis(pre, actions, tuple(surfaces), classifier)
 
 
 def analyse(
@@ -275,9 +284,17 @@ def analyse(
     surfaces: Sequence[Support] = (),
     fingertips: Fk | None = None,
     palm_of: Callable[[np.ndarray], np.ndarray] | None = None,
+    classifier: GraspClassifier | None = None,
+    calibrate: bool = True,
 ) -> Analysis:
     """Preprocess, segment and analyse a whole demonstration (bad input: one-line
-    :class:`~lfd_bench.exceptions.InvalidDemoFileError`)."""
+    :class:`~lfd_bench.exceptions.InvalidDemoFileError`).
+
+    Grasp types: by ``classifier`` where given; else, with ``calibrate``, by the classifier
+    trained on the demonstrating person's own calibration session
+    (:func:`.grasp_calibration.calibration_for`: recorded apart from this demonstration, never
+    trained on it), where this code can record one for the record's person; otherwise by the
+    hand-written prototypes (:func:`.grasp_types.classify`)."""
     pre = preprocess(demo)
     intervals = segment(pre, f"demonstration of {demo.task}")
     if not intervals:
@@ -285,4 +302,10 @@ def analyse(
             f"demonstration of {demo.task} has no grasp: every fingertip contact came without "
             "the fingers closing (a knock or a sensor blip, §3's finger-motion check)"
         )
-    return analyse_intervals(pre, intervals, surfaces, None, None, fingertips, palm_of)
+    if classifier is None:
+        classifier = PROTOTYPE_CLASSIFIER
+        if calibrate:
+            from lfd_bench.suites.household.learner.grasp_calibration import calibration_for
+
+            classifier = calibration_for(demo) or PROTOTYPE_CLASSIFIER
+    return analyse_intervals(pre, intervals, surfaces, None, None, fingertips, palm_of, classifier)

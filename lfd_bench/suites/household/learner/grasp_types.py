@@ -28,6 +28,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Protocol
 
 import numpy as np
 
@@ -136,17 +137,26 @@ _COMPARED = np.array([n not in WRAPS for n in CUTKOSKY])
 @dataclass(frozen=True)
 class Classified:
     """A classification: the chosen type, its distance, and every type's distance (CUTKOSKY
-    order) so that a caller sees how close the runner-up was."""
+    order; infinite for a type the classifier cannot choose) so that a caller sees how close
+    the runner-up was; ``source`` says what it compared with ("prototypes": the hand-written
+    ones above; "calibration": a calibration session's recorded grasps)."""
 
     grasp_type: str
     distance: float
     distances: tuple[float, ...]
+    source: str = "prototypes"
 
     @property
     def margin(self) -> float:
         """Runner-up distance minus the chosen one (small: an uncertain decision)."""
         d = sorted(self.distances)
         return d[1] - d[0]
+
+
+def posture_distance(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """RMS difference (rad) of the compared glove angles (:data:`USED`) between ``a`` (..., 22)
+    and ``b`` (22,)."""
+    return np.sqrt(np.mean((np.asarray(a)[..., USED] - np.asarray(b)[USED]) ** 2, axis=-1))
 
 
 def contact_pattern(mean_forces: np.ndarray) -> np.ndarray:
@@ -164,6 +174,93 @@ def classify(mean_angles: np.ndarray, contacts: np.ndarray) -> Classified:
     d = rms + CONTACT_WEIGHT_RAD * np.sum(_CONTACTS != c, axis=1) * _COMPARED
     k = int(np.argmin(d))
     return Classified(CUTKOSKY[k], float(d[k]), tuple(float(x) for x in d))
+
+
+@dataclass(frozen=True)
+class Sample:
+    """One recorded, labelled grasp of a calibration session: the type the person was asked
+    for, the mean static-grasp glove angles (22,) and fingertip contacts (5,), and the object."""
+
+    grasp_type: str
+    angles: np.ndarray
+    contacts: np.ndarray
+    obj: str = ""
+
+
+@dataclass(frozen=True)
+class CalibratedClassifier:
+    """Nearest recorded grasp of the wearer's calibration session (Ehrenmann et al. 2002, §3:
+    classifiers trained on recorded grasps, after Friedrich et al. 1999).
+
+    Why nearest neighbour: a session holds a few grasps per type (:mod:`.grasp_calibration`:
+    four), too few for a per-class covariance, and one type is formed differently on different
+    objects (a wrap round a bottle curls the fingers evenly, round a carton's corners the MCPs
+    flex and the PIPs stay straight): a class mean would sit between the two and match neither.
+    The distance is :func:`classify`'s: RMS glove-angle difference plus
+    :data:`CONTACT_WEIGHT_RAD` per fingertip whose contact disagrees, here for every type (the
+    recorded contacts are what this hand's fingertips really do, wraps included). A type with
+    no recorded sample has an infinite distance: it stays in the 16-type output space but is
+    never chosen (only calibrated types are reachable). ``seed`` names the session."""
+
+    samples: tuple[Sample, ...]
+    seed: int | None = None
+
+    def __post_init__(self) -> None:
+        if not self.samples:
+            raise ValueError("a calibrated classifier needs at least one recorded grasp")
+        for s in self.samples:
+            if s.grasp_type not in CUTKOSKY:
+                raise ValueError(
+                    f"unknown grasp type {s.grasp_type!r}; valid: {', '.join(CUTKOSKY)}"
+                )
+
+    @property
+    def covered(self) -> tuple[str, ...]:
+        """The types the session recorded (CUTKOSKY order): the only ones it can choose."""
+        have = {s.grasp_type for s in self.samples}
+        return tuple(n for n in CUTKOSKY if n in have)
+
+    def counts(self) -> dict[str, int]:
+        """Recorded samples per covered type."""
+        out = dict.fromkeys(self.covered, 0)
+        for s in self.samples:
+            out[s.grasp_type] += 1
+        return out
+
+    def classify(self, mean_angles: np.ndarray, contacts: np.ndarray) -> Classified:
+        """The type of the nearest recorded grasp to the mean static-grasp glove angles (22,)
+        and contact pattern (5,)."""
+        a = np.asarray(mean_angles, dtype=float)
+        c = np.asarray(contacts, dtype=bool)
+        if a.shape != (len(GLOVE_JOINTS),) or c.shape != (len(FINGERS),):
+            raise ValueError(
+                f"classify needs (22,) angles and (5,) contacts, got {a.shape}, {c.shape}"
+            )
+        d = np.full(len(CUTKOSKY), np.inf)
+        for s in self.samples:
+            k = CUTKOSKY.index(s.grasp_type)
+            dist = float(posture_distance(s.angles, a))
+            dist += CONTACT_WEIGHT_RAD * int(np.sum(np.asarray(s.contacts, dtype=bool) != c))
+            d[k] = min(d[k], dist)
+        k = int(np.argmin(d))
+        return Classified(CUTKOSKY[k], float(d[k]), tuple(float(x) for x in d), "calibration")
+
+
+class GraspClassifier(Protocol):
+    """Anything that names a grasp type from mean glove angles and a contact pattern."""
+
+    def classify(self, mean_angles: np.ndarray, contacts: np.ndarray) -> Classified: ...
+
+
+class PrototypeClassifier:
+    """:func:`classify` as a :class:`GraspClassifier` (no calibration: the hand-written
+    prototypes)."""
+
+    def classify(self, mean_angles: np.ndarray, contacts: np.ndarray) -> Classified:
+        return classify(mean_angles, contacts)
+
+
+PROTOTYPE_CLASSIFIER = PrototypeClassifier()
 
 
 def confusion(pred: Sequence[str], truth: Sequence[str]) -> np.ndarray:

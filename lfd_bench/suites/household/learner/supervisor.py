@@ -135,6 +135,7 @@ def corrected_analysis(analysis: Any, rev: Review, **kwargs: Any) -> Any:
     from lfd_bench.suites.household.learner.analysis import analyse_intervals
 
     kwargs.setdefault("surfaces", analysis.surfaces)
+    kwargs.setdefault("classifier", analysis.classifier)
     return analyse_intervals(
         analysis.pre, rev.intervals(),
         grasp_types=[h.grasp_type for h in rev.corrected],

@@ -1,0 +1,246 @@
+"""The glove wearer's grasp calibration session: labelled grasps recorded apart from the task.
+
+Ehrenmann et al. (2002), §3, classify grasps with the group's classifiers trained on recorded
+grasps (Friedrich, Grossmann, Ehrenmann, Rogalla, Zöllner and Dillmann 1999, "Towards cognitive
+elementary operators: grasp classification using neural network classifiers"): a data glove is
+calibrated per user, since its readings depend on the hand and on how the glove sits (Dipietro,
+Sabatini and Dario 2008, §III). This module is that session for the suite's glove person: the
+SAME hand model (:mod:`..human_hand`), the same person's motion and the same sensor error models
+(:mod:`..demonstrator`'s ``record_on_stage``: glove offsets, drift and noise, FSR gains), but
+
+* a separate recording: its own seed (so another wearing of the glove: other per-sensor offsets,
+  another speed, other jitter), derived from the demonstration's with :data:`CALIBRATION_STREAM`;
+* other objects: plain MuJoCo primitives on a bench, two sizes for each grasp type the hand
+  forms (:data:`~..human_hand.GRASP_TYPES`), none of the task's crockery or groceries
+  (:data:`CALIBRATION_OBJECTS`); each object is picked and put down :data:`REPETITIONS` times,
+  the person told which grasp to use (the labels are the session's ``truth/actions``).
+
+The session is analysed exactly as a task demonstration is (preprocess, segment, grasp phases,
+mean static-grasp glove angles and contacts: :func:`.analysis.analyse`), and each found grasp
+matched to the grasp the person was asked for becomes one labelled sample of
+:class:`.grasp_types.CalibratedClassifier`. Types the session does not cover (12 of Cutkosky's
+16: the hand model forms only four) stay in the output space but no grasp can be classified as
+one of them.
+
+Recording takes a few seconds (a small scene: a bench, eight objects and the hand): it is done
+once per calibration seed and process and kept in memory (:func:`calibration_for_seed`), never
+written to disk.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cache
+from pathlib import Path
+
+import mujoco
+import numpy as np
+from dm_control import mjcf
+
+from lfd_bench.demo.record import Demonstration
+from lfd_bench.suites.household.learner.grasp_types import CalibratedClassifier, Sample
+
+CALIBRATION_STREAM = 0xCA1
+"""Seed of the calibration session for a demonstration of seed ``s``:
+``SeedSequence([s, CALIBRATION_STREAM])`` (another wearing, another day, the same person)."""
+REPETITIONS = 1
+"""Grasps recorded per calibration object (two objects per type: two samples per type). A
+second grasp of the same object in the same wearing reads within a degree of the first (seed 1:
+0.3 deg RMS): another object tells the classifier more than a repetition."""
+MAX_OFF_S = 0.3
+"""A found grasp is a calibration sample only where it begins within this of the requested
+grasp's instant and moved the requested object (a grasp that slipped off, or a touch on the
+release, is no sample of the type)."""
+BENCH_TOP = 0.80
+"""The bench the calibration objects stand on (m): a little lower than the counter, as a
+calibration desk."""
+SPACING = 0.30
+"""Distance between neighbouring objects on the bench (m): the hand is 19 cm long and its
+fingers spread about 18 cm (Garrett 1971), so a grasp never touches the neighbour (at 24 cm, a
+wrap round the bottle set down towards the flask knocked it over: seed 1)."""
+SHIFT_M = 0.08
+"""Each put-down stands the object this far towards the person (-y) of where it was: away
+from its neighbours."""
+
+
+@dataclass(frozen=True)
+class CalibrationObject:
+    """A primitive calibration object: ``shape`` "cylinder" (``size`` = radius, half height) or
+    "box" (half sizes x, y, z); the grasp type it is taken with; its mass (kg) and grip height
+    above its base (m, None: the hand's own for the type, as in a task script)."""
+
+    name: str
+    grasp: str
+    shape: str
+    size: tuple[float, ...]
+    mass: float
+    grip_height: float | None = None
+
+    @property
+    def height(self) -> float:
+        return 2.0 * self.size[-1]
+
+
+CALIBRATION_OBJECTS: tuple[CalibrationObject, ...] = (
+    # Two-finger precision (thumb-index): small squat tins pinched across from above (a spice
+    # tin, a pill box): the task's plate is pinched at its rim, a 3 cm span, about as wide.
+    CalibrationObject("spice_tin", "thumb_index", "cylinder", (0.018, 0.018), 0.06, 0.024),
+    CalibrationObject("pill_box", "thumb_index", "cylinder", (0.022, 0.016), 0.08, 0.020),
+    # Tripod: flat discs taken across their side by thumb, index and middle (a coaster stack,
+    # a tin lid), 11-13 cm across against the task saucer's 15 cm.
+    CalibrationObject("coaster", "tripod", "cylinder", (0.055, 0.012), 0.12),
+    CalibrationObject("lid", "tripod", "cylinder", (0.065, 0.011), 0.12),
+    # Circular power from above, all five fingers round the wall (a tumbler, a tub).
+    CalibrationObject("tumbler", "power_sphere", "cylinder", (0.036, 0.045), 0.20),
+    CalibrationObject("tub", "power_sphere", "cylinder", (0.046, 0.050), 0.25),
+    # Prismatic power from the side (medium wrap): a slim bottle and a flask. (A carton is no
+    # sample: this hand's wrap is solved round a circle through the box's corners, and its
+    # fingers closed short of a 6 cm carton's faces, thumb alone touching: seed 1, 3.4 N.)
+    CalibrationObject("bottle", "medium_wrap", "cylinder", (0.028, 0.070), 0.30),
+    CalibrationObject("flask", "medium_wrap", "cylinder", (0.032, 0.050), 0.25),
+)
+"""Our choice of objects: everyday things of other sizes than the task's, as a calibration
+protocol asks for each grasp on a few objects (Friedrich et al. 1999 recorded each grasp type
+on several objects)."""
+
+PERSON = {
+    "rest": [0.0, -0.35, 1.05],
+    "camera": [0.0, 1.6, 2.0],
+    "camera_target": [0.0, 0.0, 0.9],
+    "transmitter": [0.0, -0.2, 1.1],
+}
+"""The person stands south of the bench (hand at rest in front of the hip), the camera head
+across the bench looking down at it, the tracker's transmitter between person and bench."""
+
+
+def calibration_seed(seed: int) -> int:
+    """The calibration session's seed for a demonstration recorded with ``seed``."""
+    ss = np.random.SeedSequence([int(seed) % 2**32, CALIBRATION_STREAM])
+    return int(ss.generate_state(1, dtype=np.uint32)[0])
+
+
+def _x(k: int) -> float:
+    return (k - (len(CALIBRATION_OBJECTS) - 1) / 2) * SPACING
+
+
+def build_model() -> mujoco.MjModel:
+    """The calibration bench, its objects and the person's hand, compiled (options as the
+    household room's: 2 ms, implicitfast, elliptic cones, impratio 10)."""
+    from lfd_bench.suites.household import demonstrator, human_hand
+
+    arena = mjcf.RootElement(model="grasp_calibration")
+    arena.compiler.angle = "radian"
+    arena.option.timestep = 0.002
+    arena.option.integrator = "implicitfast"
+    arena.option.cone = "elliptic"
+    arena.option.impratio = 10
+    half_x = 0.5 * SPACING * len(CALIBRATION_OBJECTS) + 0.1
+    arena.worldbody.add(
+        "geom", name="bench", type="box", size=[half_x, 0.3, 0.02],
+        pos=[0.0, 0.0, BENCH_TOP - 0.02], contype=3, conaffinity=3, condim=4,
+        friction=[0.8, 0.005, 0.0001],
+    )  # fmt: skip
+    for k, o in enumerate(CALIBRATION_OBJECTS):
+        child = mjcf.RootElement(model=o.name)
+        body = child.worldbody.add("body", name="body")
+        half = o.size[-1]
+        body.add(
+            "geom", name=o.name, type=o.shape, size=list(o.size), pos=[0.0, 0.0, half],
+            mass=o.mass, contype=3, conaffinity=3, condim=4, friction=[0.7, 0.005, 0.0001],
+        )  # fmt: skip
+        frame = arena.attach(child)
+        frame.pos = [_x(k), 0.0, BENCH_TOP]
+        frame.add("freejoint")
+    human_hand.add_hand(arena, park=demonstrator.PARK)
+    return mjcf.Physics.from_mjcf_model(arena).model.ptr
+
+
+def _script(speed: tuple[float, float] = (0.9, 1.1)):  # noqa: ANN202 - GloveScript, lazily
+    from lfd_bench.suites.household.script import parse_glove_script
+
+    actions = []
+    for k, o in enumerate(CALIBRATION_OBJECTS):
+        for r in range(REPETITIONS):
+            action = {
+                "object": o.name,
+                "grasp": o.grasp,
+                "approach_deg": 90.0,
+                "place": {"frame": "world", "pos": [_x(k), -SHIFT_M * (r + 1), BENCH_TOP]},
+                "transfer_height": 0.06,
+                "reach_s": 1.0,
+                "transfer_s": 0.8,
+            }
+            if o.grip_height is not None:
+                action["grip_height"] = o.grip_height
+            actions.append(action)
+    raw = {
+        "task": "household/grasp-calibration",
+        "demonstrator": "glove-human",
+        "version": 1,
+        "demonstrations": 1,
+        "person": PERSON,
+        "variability": {"speed": list(speed), "via_jitter_mm": 4.0, "tremor_mm": 0.5},
+        "action": actions,
+    }
+    return parse_glove_script(raw, Path("grasp-calibration (lfd_bench.suites.household)"))
+
+
+def record_session(seed: int) -> Demonstration:
+    """Record the calibration session with ``seed`` (the person's motion and the sensors' draws
+    both from it, as for a task demonstration)."""
+    from lfd_bench.suites.household.demonstrator import Stage, record_on_stage
+
+    model = build_model()
+    data = mujoco.MjData(model)
+    stage = Stage(model, data, [o.name for o in CALIBRATION_OBJECTS])
+    stage.hand.park(data)
+    mujoco.mj_forward(model, data)
+    # the objects settle on the bench before the person starts
+    mujoco.mj_step(model, data, nstep=50)
+    return record_on_stage(stage, _script(), seed)
+
+
+def samples_of(session: Demonstration) -> list[Sample]:
+    """The labelled samples of a calibration session: each found grasp matched one to one
+    (:func:`.segmentation.match`) to a grasp the person was asked for, with that grasp's type.
+    Found grasps no request matches, requests no grasp was found for, and grasps off by more
+    than :data:`MAX_OFF_S` or that moved another object (or none) give no sample."""
+    from lfd_bench.suites.household.learner.analysis import analyse
+    from lfd_bench.suites.household.learner.segmentation import match
+
+    an = analyse(session, classifier=None, calibrate=False)
+    truth = session.meta["truth/actions"]
+    found = [{"t_grasp": a.interval.t_grasp, "t_release": a.interval.t_release}
+             for a in an.actions]  # fmt: skip
+    out = []
+    for i, j in match(found, truth):
+        a = an.actions[i]
+        asked = truth[j]
+        if (
+            abs(a.interval.t_grasp - float(asked["t_grasp"])) > MAX_OFF_S
+            or a.obj != asked["object"]
+        ):
+            continue
+        out.append(Sample(str(truth[j]["grasp_type"]), a.mean_glove.copy(),
+                          np.asarray(a.contacts, dtype=bool), str(truth[j]["object"])))  # fmt: skip
+    return out
+
+
+@cache
+def calibration_for_seed(seed: int) -> CalibratedClassifier:
+    """The classifier trained on the calibration session of ``seed`` (recorded once per
+    process; the samples are small, the recording is not kept)."""
+    return CalibratedClassifier(tuple(samples_of(record_session(seed))), seed)
+
+
+def calibration_for(demo: Demonstration) -> CalibratedClassifier | None:
+    """The calibration of the person who recorded ``demo``: the session of
+    :func:`calibration_seed` of its seed, when the suite's glove person of the same version
+    recorded it (this code can then have the same person calibrate); None otherwise (a record
+    of another person or version: no calibration session can be recorded for it)."""
+    from lfd_bench.suites.household.demonstrator import GlovePerson
+
+    person = GlovePerson()
+    if demo.demonstrator != person.name or demo.demonstrator_version != person.version:
+        return None
+    return calibration_for_seed(calibration_seed(demo.seed))
