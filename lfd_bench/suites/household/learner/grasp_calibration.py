@@ -29,9 +29,11 @@ written to disk.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import mujoco
 import numpy as np
@@ -39,6 +41,9 @@ from dm_control import mjcf
 
 from lfd_bench.demo.record import Demonstration
 from lfd_bench.suites.household.learner.grasp_types import CalibratedClassifier, Sample
+
+if TYPE_CHECKING:
+    from lfd_bench.suites.household.script import GloveScript
 
 CALIBRATION_STREAM = 0xCA1
 """Seed of the calibration session for a demonstration of seed ``s``:
@@ -119,11 +124,12 @@ def calibration_seed(seed: int) -> int:
     return int(ss.generate_state(1, dtype=np.uint32)[0])
 
 
-def _x(k: int) -> float:
-    return (k - (len(CALIBRATION_OBJECTS) - 1) / 2) * SPACING
+def _x(k: int, n: int) -> float:
+    """Where along the bench (x, m) the k-th of n objects stands."""
+    return (k - (n - 1) / 2) * SPACING
 
 
-def build_model() -> mujoco.MjModel:
+def build_model(objects: Sequence[CalibrationObject] = CALIBRATION_OBJECTS) -> mujoco.MjModel:
     """The calibration bench, its objects and the person's hand, compiled (options as the
     household room's: 2 ms, implicitfast, elliptic cones, impratio 10)."""
     from lfd_bench.suites.household import demonstrator, human_hand
@@ -134,13 +140,13 @@ def build_model() -> mujoco.MjModel:
     arena.option.integrator = "implicitfast"
     arena.option.cone = "elliptic"
     arena.option.impratio = 10
-    half_x = 0.5 * SPACING * len(CALIBRATION_OBJECTS) + 0.1
+    half_x = 0.5 * SPACING * len(objects) + 0.1
     arena.worldbody.add(
         "geom", name="bench", type="box", size=[half_x, 0.3, 0.02],
         pos=[0.0, 0.0, BENCH_TOP - 0.02], contype=3, conaffinity=3, condim=4,
         friction=[0.8, 0.005, 0.0001],
     )  # fmt: skip
-    for k, o in enumerate(CALIBRATION_OBJECTS):
+    for k, o in enumerate(objects):
         child = mjcf.RootElement(model=o.name)
         body = child.worldbody.add("body", name="body")
         half = o.size[-1]
@@ -149,23 +155,26 @@ def build_model() -> mujoco.MjModel:
             mass=o.mass, contype=3, conaffinity=3, condim=4, friction=[0.7, 0.005, 0.0001],
         )  # fmt: skip
         frame = arena.attach(child)
-        frame.pos = [_x(k), 0.0, BENCH_TOP]
+        frame.pos = [_x(k, len(objects)), 0.0, BENCH_TOP]
         frame.add("freejoint")
     human_hand.add_hand(arena, park=demonstrator.PARK)
     return mjcf.Physics.from_mjcf_model(arena).model.ptr
 
 
-def _script(speed: tuple[float, float] = (0.9, 1.1)):  # noqa: ANN202 - GloveScript, lazily
+def _script(objects: Sequence[CalibrationObject]) -> GloveScript:
+    """The session as a glove script: each object picked and put down :data:`REPETITIONS`
+    times with its grasp, from the side the person stands on (+y)."""
     from lfd_bench.suites.household.script import parse_glove_script
 
     actions = []
-    for k, o in enumerate(CALIBRATION_OBJECTS):
+    for k, o in enumerate(objects):
+        x = _x(k, len(objects))
         for r in range(REPETITIONS):
             action = {
                 "object": o.name,
                 "grasp": o.grasp,
                 "approach_deg": 90.0,
-                "place": {"frame": "world", "pos": [_x(k), -SHIFT_M * (r + 1), BENCH_TOP]},
+                "place": {"frame": "world", "pos": [x, -SHIFT_M * (r + 1), BENCH_TOP]},
                 "transfer_height": 0.06,
                 "reach_s": 1.0,
                 "transfer_s": 0.8,
@@ -179,25 +188,27 @@ def _script(speed: tuple[float, float] = (0.9, 1.1)):  # noqa: ANN202 - GloveScr
         "version": 1,
         "demonstrations": 1,
         "person": PERSON,
-        "variability": {"speed": list(speed), "via_jitter_mm": 4.0, "tremor_mm": 0.5},
+        "variability": {"speed": [0.9, 1.1], "via_jitter_mm": 4.0, "tremor_mm": 0.5},
         "action": actions,
     }
     return parse_glove_script(raw, Path("grasp-calibration (lfd_bench.suites.household)"))
 
 
-def record_session(seed: int) -> Demonstration:
+def record_session(
+    seed: int, objects: Sequence[CalibrationObject] = CALIBRATION_OBJECTS
+) -> Demonstration:
     """Record the calibration session with ``seed`` (the person's motion and the sensors' draws
-    both from it, as for a task demonstration)."""
+    both from it, as for a task demonstration) on ``objects``."""
     from lfd_bench.suites.household.demonstrator import Stage, record_on_stage
 
-    model = build_model()
+    model = build_model(objects)
     data = mujoco.MjData(model)
-    stage = Stage(model, data, [o.name for o in CALIBRATION_OBJECTS])
+    stage = Stage(model, data, [o.name for o in objects])
     stage.hand.park(data)
     mujoco.mj_forward(model, data)
     # the objects settle on the bench before the person starts
     mujoco.mj_step(model, data, nstep=50)
-    return record_on_stage(stage, _script(), seed)
+    return record_on_stage(stage, _script(objects), seed)
 
 
 def samples_of(session: Demonstration) -> list[Sample]:

@@ -176,6 +176,16 @@ def classify(mean_angles: np.ndarray, contacts: np.ndarray) -> Classified:
     return Classified(CUTKOSKY[k], float(d[k]), tuple(float(x) for x in d))
 
 
+CALIBRATED_CONTACT_WEIGHT_RAD = 0.02
+"""Distance added per disagreeing fingertip by the calibrated classifier: about one degree of
+RMS posture, a tie-breaker only. This hand's fingertip contacts in a wrap change from grasp to
+grasp of one type (calibration seed 1: a bottle held by thumb and little finger pads, a flask
+by the thumb alone; the task's glass by the four fingers, the can by the thumb), while the
+postures of the four calibrated types lie 20-40 degrees RMS apart: at :data:`CONTACT_WEIGHT_RAD`
+the four mismatching pads of a glass outweighed its posture and made it a power sphere (lay-table
+seeds 1-5, 5 of 5)."""
+
+
 @dataclass(frozen=True)
 class Sample:
     """One recorded, labelled grasp of a calibration session: the type the person was asked
@@ -196,9 +206,8 @@ class CalibratedClassifier:
     four), too few for a per-class covariance, and one type is formed differently on different
     objects (a wrap round a bottle curls the fingers evenly, round a carton's corners the MCPs
     flex and the PIPs stay straight): a class mean would sit between the two and match neither.
-    The distance is :func:`classify`'s: RMS glove-angle difference plus
-    :data:`CONTACT_WEIGHT_RAD` per fingertip whose contact disagrees, here for every type (the
-    recorded contacts are what this hand's fingertips really do, wraps included). A type with
+    The distance is the RMS glove-angle difference (:func:`posture_distance`) plus
+    :data:`CALIBRATED_CONTACT_WEIGHT_RAD` per fingertip whose contact disagrees. A type with
     no recorded sample has an infinite distance: it stays in the 16-type output space but is
     never chosen (only calibrated types are reachable). ``seed`` names the session."""
 
@@ -240,7 +249,8 @@ class CalibratedClassifier:
         for s in self.samples:
             k = CUTKOSKY.index(s.grasp_type)
             dist = float(posture_distance(s.angles, a))
-            dist += CONTACT_WEIGHT_RAD * int(np.sum(np.asarray(s.contacts, dtype=bool) != c))
+            mismatch = int(np.sum(np.asarray(s.contacts, dtype=bool) != c))
+            dist += CALIBRATED_CONTACT_WEIGHT_RAD * mismatch
             d[k] = min(d[k], dist)
         k = int(np.argmin(d))
         return Classified(CUTKOSKY[k], float(d[k]), tuple(float(x) for x in d), "calibration")
