@@ -553,3 +553,100 @@ def test_recorded_carried_objects_are_identified_and_chained() -> None:
     tree = build_tree(an, demo.task)
     assert len(tree.operators()) == 2 * len(an.actions)
     assert MacroOp.from_json(tree.to_json()).to_dict() == tree.to_dict()
+
+
+# -- grasp calibration and the fit's report ----------------------------------------------------
+
+
+def test_calibrated_classifier_reaches_only_the_calibrated_types() -> None:
+    from lfd_bench.suites.household.learner.grasp_types import CalibratedClassifier, Sample
+
+    pinch = np.array([True, True, False, False, False])
+    clf = CalibratedClassifier(
+        (Sample("tripod", prototype_angles("tripod"), pinch),
+         Sample("medium_wrap", prototype_angles("medium_wrap"), np.ones(5, dtype=bool)))
+    )  # fmt: skip
+    assert clf.covered == ("medium_wrap", "tripod") and clf.counts() == {"medium_wrap": 1,
+                                                                          "tripod": 1}  # fmt: skip
+    near = clf.classify(prototype_angles("tripod") + np.radians(2.0), pinch)
+    assert near.grasp_type == "tripod" and near.source == "calibration"
+    # the platform's posture is no sample: the nearest calibrated type, never platform itself
+    flat = clf.classify(prototype_angles("platform"), np.zeros(5, dtype=bool))
+    assert flat.grasp_type in clf.covered and len(flat.distances) == len(CUTKOSKY)
+    assert sum(np.isfinite(flat.distances)) == 2
+    with pytest.raises(ValueError, match="at least one"):
+        CalibratedClassifier(())
+    with pytest.raises(ValueError, match="unknown grasp type 'fist'"):
+        CalibratedClassifier((Sample("fist", prototype_angles("tripod"), pinch),))
+
+
+def test_a_calibration_session_classifies_another_sessions_grasps() -> None:
+    """Trained on one calibration session (the recorded demonstration's own, seed 0), the
+    classifier names the grasps of another wearing's session (one object per type) mostly
+    right; with the labels rotated among the types the same samples get them mostly wrong (the
+    check can fail)."""
+    from lfd_bench.suites.household.human_hand import GRASP_TYPES
+    from lfd_bench.suites.household.learner import grasp_calibration as gc
+    from lfd_bench.suites.household.learner.grasp_types import CalibratedClassifier
+
+    trained = gc.calibration_for_seed(gc.calibration_seed(0))
+    assert set(trained.covered) == set(GRASP_TYPES), trained.counts()
+    firsts = tuple({o.grasp: o for o in reversed(gc.CALIBRATION_OBJECTS)}.values())
+    other = gc.samples_of(gc.record_session(gc.calibration_seed(1), firsts))
+    assert len(other) >= 3
+    right = [trained.classify(s.angles, s.contacts).grasp_type == s.grasp_type for s in other]
+    assert sum(right) >= len(other) - 1, right
+    turn = dict(zip(GRASP_TYPES, GRASP_TYPES[1:] + GRASP_TYPES[:1], strict=True))
+    rotated = CalibratedClassifier(
+        tuple(replace(s, grasp_type=turn[s.grasp_type]) for s in trained.samples)
+    )
+    wrong = [rotated.classify(s.angles, s.contacts).grasp_type == s.grasp_type for s in other]
+    assert sum(wrong) <= 1, wrong
+
+
+def test_recorded_demonstration_is_classified_by_its_calibration() -> None:
+    demo = recorded()
+    an = analyse(demo)
+    assert all(a.classified is not None and a.classified.source == "calibration"
+               for a in an.actions)  # fmt: skip
+    # a synthetic person (no calibration session can be recorded for it): the prototypes
+    assert {a.classified.source for a in analyse(synthetic(0)).actions} == {"prototypes"}
+
+
+def test_fit_report_scores_the_analysis_and_writes_the_confusion_matrix(tmp_path) -> None:  # noqa: ANN001
+    from lfd_bench.suites.household.learner.fit_report import report
+    from lfd_bench.tasks import get_task
+
+    task = get_task("household/lay-table-v1")
+    demo = synthetic(0)
+    truth = [dict(t) for t in demo.meta["truth/actions"]]
+    n = len(truth)
+    truth[0]["grasp_type"] = "lateral_pinch"  # the person says: not what the glove suggests
+    demo = replace(demo, meta={**demo.meta, "truth/actions": truth})
+    r = report(task, "macro-ops", [demo], tmp_path)
+    assert r.metrics["fit/segmentation"] == 1.0
+    assert r.metrics["fit/grasp_accuracy"] == pytest.approx((n - 1) / n)
+    assert r.metrics["fit/corrections"] == 1.0 and r.metrics["fit/corrected_grasp_types"] == 1.0
+    data = json.loads((tmp_path / r.files[0]).read_text(encoding="utf-8"))
+    m = np.array(data["confusion"])
+    assert m.shape == (16, 16) and m.sum() == n and np.trace(m) == n - 1
+    assert m[CUTKOSKY.index("lateral_pinch")].sum() == 1
+    assert "lateral_pinch:" in (tmp_path / r.files[1]).read_text(encoding="utf-8")
+    assert str(tmp_path / r.files[1]) in r.notes[0]
+    assert report(task, "hand-replay", [demo], tmp_path) is None
+
+
+def test_table_shows_the_fit_columns_blank_for_hand_replay() -> None:
+    from lfd_bench.harness.tables import table_columns
+    from lfd_bench.suites import get_suite
+
+    fit = {"fit/segmentation": 1.0, "fit/grasp_accuracy": 0.75, "fit/corrections": 2.0}
+    rows = [
+        {"task": "t", "learner": "macro-ops", "successes": 1, "trials": 2, "metrics": fit},
+        {"task": "t", "learner": "hand-replay", "successes": 0, "trials": 2, "metrics": {}},
+    ]
+    headers, columns = table_columns(rows, list(get_suite("household").columns))
+    cells = {h: [c.strip() for c in col] for h, col in zip(headers, columns, strict=True)}
+    assert cells["Segments"] == ["100%", "–"]
+    assert cells["Grasp types"] == ["75%", "–"]
+    assert cells["Corrections"] == ["2", "–"]
