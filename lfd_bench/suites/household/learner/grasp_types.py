@@ -1,4 +1,15 @@
-"""Which of Cutkosky's 16 grasps the person used: nearest prototype in glove angles and contacts.
+"""Which of Cutkosky's 16 grasps the person used, from glove angles and fingertip contacts.
+
+Two classifiers share the 16-type output space. :class:`CalibratedClassifier` is the one the
+analysis uses for the suite's glove person: the nearest grasp recorded in the wearer's own
+calibration session (:mod:`.grasp_calibration`; Ehrenmann et al. 2002, §3, after Friedrich et
+al. 1999: classifiers trained on recorded grasps). It can only name the types the session
+recorded. :func:`classify`, below, is the fallback for records no calibration session can be
+made for: hand-written prototypes, which this hand's real postures do not match (3 of 70 grasps
+of the lay-table and unpack-groceries demonstrations of seeds 1-10 named right by them, against
+69 of 70 by the calibrated classifier; scripted_demos/household/grasp_accuracy.py).
+
+The prototype classifier:
 
 Ehrenmann et al. (2002), §4: "The mapping engine accepts 16 different power and precision grasps
 of Cutkosky's grasp hierarchy". The paper does not say how it classifies them; this module is our
