@@ -104,17 +104,21 @@ class Suite:
     to report for that learner: its cells stay blank)."""
 
     def figure_writer(self) -> Figures | None:
-        if self.figures is None:
-            return None
-        module, _, name = self.figures.partition(":")
-        return getattr(importlib.import_module(module), name)
+        """The function :attr:`figures` names, or None."""
+        return _resolve(self.figures)
 
     def fit_reporter(self) -> Callable[..., Any] | None:
         """The function :attr:`fit_report` names, or None."""
-        if self.fit_report is None:
-            return None
-        module, _, name = self.fit_report.partition(":")
-        return getattr(importlib.import_module(module), name)
+        return _resolve(self.fit_report)
+
+
+def _resolve(target: str | None) -> Callable[..., Any] | None:
+    """The callable a ``module:function`` field names (imported when first asked for, so a
+    suite's optional parts cost nothing until used), or None for an unset field."""
+    if target is None:
+        return None
+    module, _, name = target.partition(":")
+    return getattr(importlib.import_module(module), name)
 
 
 def _from_entry_point(ep: metadata.EntryPoint) -> Suite:
