@@ -12,10 +12,23 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 
 import pytest  # noqa: E402
 
-from lfd_bench.harness.pipeline import Prepared, prepare_task  # noqa: E402
+from lfd_bench.harness.pipeline import DEMO_CACHE_ENV, Prepared, prepare_task  # noqa: E402
 from lfd_bench.tasks import get_task  # noqa: E402
 
 PICK = "kinesthetic/pick-place-block-v1"
+
+
+@pytest.fixture(scope="session", autouse=True)
+def _session_demo_cache(tmp_path_factory) -> None:
+    """One folder of recorded demonstrations for the whole session, shared by the xdist workers
+    (their base temp folders' common parent) and the processes they start: the regression gate
+    and the suite tests record each paper-split demonstration once, not once per process. A
+    folder of this session only, so it never outlives the code that recorded it."""
+    base = tmp_path_factory.getbasetemp()
+    shared = base.parent if os.environ.get("PYTEST_XDIST_WORKER") else base
+    os.environ[DEMO_CACHE_ENV] = str(shared / "demo-cache")
+
+
 POUR = "kinesthetic/pour-water-v1"
 
 

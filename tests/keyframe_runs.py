@@ -7,7 +7,7 @@ from __future__ import annotations
 from functools import cache
 
 from lfd_bench.demo.record import Demonstration
-from lfd_bench.harness.pipeline import demo_count, demo_seed, record_demo
+from lfd_bench.harness.pipeline import cached_demo, demo_count, demo_seed
 from lfd_bench.learners.base import get_learner
 from lfd_bench.suites import load
 from lfd_bench.tasks import get_task
@@ -18,7 +18,7 @@ def recorded_demos(task_id: str, seed: int) -> tuple[Demonstration, ...]:
     """Every demonstration the task's script records, from the master ``seed``."""
     load("keyframe")
     task = get_task(task_id)
-    return tuple(record_demo(task, demo_seed(seed, k)) for k in range(demo_count(task)))
+    return tuple(cached_demo(task, demo_seed(seed, k)) for k in range(demo_count(task)))
 
 
 @cache

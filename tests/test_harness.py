@@ -143,11 +143,12 @@ def test_check_command_exits_1_against_a_baseline_that_demands_more(tmp_path, ca
     perfect = [
         {"task": t, "learner": "waypoint-replay", "trial": i, "seed": trial_seed(seed, i),
          "success": True, "failure": None}
-        for t in ("kinesthetic/pick-place-block-v1", "kinesthetic/pour-water-v1")
-        for i in range(4)
+        for t in ("kinesthetic/pick-place-block-v1",)
+        for i in range(8)
     ]  # fmt: skip
     baseline = baseline_from_trials("kinesthetic", "paper", seed, perfect)
     (tmp_path / "kinesthetic.json").write_text(json.dumps(baseline))
     assert main(["check", "--baseline", str(tmp_path)]) == 1
     out = capsys.readouterr().out
-    assert "REGRESSION" in out and "waypoint-replay trial 3" in out  # 7 of 8 flipped at least
+    # Waypoint replay grasps a moved block in 1 of these 8 trials: 7 flips, p = 0.016.
+    assert "REGRESSION" in out and "waypoint-replay trial 3" in out

@@ -22,7 +22,7 @@ import pytest  # noqa: E402
 from lfd_bench.demo.record import Demonstration  # noqa: E402
 from lfd_bench.exceptions import InvalidDemoFileError, PlanningError  # noqa: E402
 from lfd_bench.geometry import Pose  # noqa: E402
-from lfd_bench.harness.pipeline import record_demo  # noqa: E402
+from lfd_bench.harness.pipeline import cached_demo  # noqa: E402
 from lfd_bench.harness.trial import TrialSpec, run_trial, trial_seed  # noqa: E402
 from lfd_bench.learners.base import get_learner  # noqa: E402
 from lfd_bench.sim.scene import scene_for  # noqa: E402
@@ -34,7 +34,7 @@ SEED = 20170529
 
 @cache
 def demo(task_id: str) -> Demonstration:
-    return record_demo(get_task(task_id), SEED)
+    return cached_demo(get_task(task_id), SEED)
 
 
 @cache
@@ -181,8 +181,8 @@ def test_bad_demonstration_file_is_one_line_error(tmp_path) -> None:
     assert "demo.npz" in proc.stderr
 
 
-def test_kinesthetic_demo_is_refused_by_oip() -> None:
-    kin = record_demo(get_task("kinesthetic/pick-place-block-v1"), 0)
+def test_kinesthetic_demo_is_refused_by_oip(pick_prepared) -> None:
+    kin = pick_prepared.demo
     with pytest.raises(InvalidDemoFileError, match="observed"):
         get_learner("oip").fit([kin], get_task("oip/reposition-object-v1"))
 

@@ -10,6 +10,7 @@ inspected and resumed; a resumed run reuses them instead of demonstrating again.
 
 from __future__ import annotations
 
+import os
 import secrets
 from concurrent.futures import as_completed
 from concurrent.futures.process import BrokenProcessPool
@@ -111,9 +112,35 @@ def demo_paths(task: TaskSpec, out_dir: Path) -> list[Path]:
     return [out_dir / "demos" / f"{safe_name(task.id)}.{k}.npz" for k in range(demo_count(task))]
 
 
+DEMO_CACHE_ENV = "LFD_BENCH_DEMO_CACHE"
+"""Environment variable naming a folder of demonstrations recorded earlier in the same session
+(the test suite sets it so the regression gate and the suite tests record each paper-split
+demonstration once). A demonstration is a pure function of task, seed and code, so the folder
+must not outlive the code that filled it: it is meant for one session's processes, never as a
+store between versions."""
+
+
+def cached_demo(task: TaskSpec, seed: int) -> Demonstration:
+    """:func:`record_demo`, through the :data:`DEMO_CACHE_ENV` folder where one is set (read back
+    if it holds this task and seed, else recorded and added, by an atomic rename so processes
+    sharing the folder never read half a file)."""
+    folder = os.environ.get(DEMO_CACHE_ENV)
+    if not folder:
+        return record_demo(task, seed)
+    path = Path(folder) / f"{safe_name(task.id)}.{seed}.npz"
+    if path.is_file():
+        return load_demonstration(path)
+    demo = record_demo(task, seed)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.stem}.{os.getpid()}.npz")
+    demo.save(tmp)
+    os.replace(tmp, path)
+    return demo
+
+
 def _record_and_save(task_id: str, seed: int, path: str) -> str:
     """Process-pool entry point: record one demonstration into ``path``."""
-    record_demo(get_task(task_id), seed).save(path)
+    cached_demo(get_task(task_id), seed).save(path)
     return path
 
 
