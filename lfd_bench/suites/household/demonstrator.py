@@ -85,6 +85,8 @@ PRESS_S = 0.35
 PRESS_M = 0.006
 """How far below the support the set-down aims (m): the object lands and the fingers feel it."""
 OPEN_S = 0.4
+UNLOAD_FRACTION = 0.5
+"""The share of :data:`OPEN_S` the grip force takes to fall before the fingers open."""
 RETREAT_S = 0.6
 LIFT_M = 0.08
 """Lift straight up off the support before carrying (m)."""
@@ -410,7 +412,12 @@ class _Person:
         self.move(PRESS_S)
         self.watch, self.reflex_gain = None, None
         t_release = float(self.d.time)
-        self.move(OPEN_S, q=g.release)
+        # Letting go in two phases (Johansson and Westling 1984: the grip force falls first,
+        # then the fingers open): the squeeze is relaxed with every finger still on the object,
+        # so no servo loaded against the object (a thumb on a cup's near side) pushes it across
+        # its support once the others have opened.
+        self.move(UNLOAD_FRACTION * OPEN_S, q=g.contact)
+        self.move((1.0 - UNLOAD_FRACTION) * OPEN_S, q=g.release)
         retreat_dir = approach if g.approach[2] == 0 else np.array([0.0, 0.0, -1.0])
         retreat = Pose(
             self.wrist.pos - 0.08 * retreat_dir + np.array([0, 0, 0.03]), self.wrist.quat

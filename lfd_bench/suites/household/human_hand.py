@@ -501,6 +501,8 @@ class HandGrasp:
     contact: np.ndarray
     closed: np.ndarray
     fingers: tuple[str, ...]
+    opened: np.ndarray | None = None
+    """The posture that lets go, where a grasp has its own (None: :attr:`release`'s rule)."""
 
     @property
     def release(self) -> np.ndarray:
@@ -509,6 +511,8 @@ class HandGrasp:
         axes are oblique, :func:`_thumb`: swung open it would drag the object; the hand's
         retreat upwards takes it off), from the side it opens too (wrapped round the object it
         would pull it over on the retreat); the fingers out of the grasp stay as they were."""
+        if self.opened is not None:
+            return self.opened
         side = abs(self.approach[2]) < 0.5  # a wrap from the side: the thumb lets go too
         out = self.contact.copy()
         for i, name in enumerate(JOINTS):
@@ -652,7 +656,14 @@ def _top(
     preshape = solve_posture(targets(width / 2 + 0.03, centre), contact)
     point = np.array([-reach, 0.0, grip_height])
     wrist = Pose(point - _TOP_AXES @ centre, _mat_quat(_TOP_AXES))
-    return HandGrasp(grasp_type, wrist, np.array([0, 0, -1.0]), preshape, contact, closed, fingers)
+    # A circular power grasp lets go by opening back to its pre-shape, every fingertip 3 cm
+    # out from the wall all round: straightening the four fingers while the thumb stayed at its
+    # contact posture swept the cup 3 cm across its saucer (the thumb's proximal phalanx and the
+    # fingers' pushed it).
+    opened = preshape if grasp_type == "power_sphere" else None
+    return HandGrasp(
+        grasp_type, wrist, np.array([0, 0, -1.0]), preshape, contact, closed, fingers, opened
+    )
 
 
 def _mat_quat(mat: np.ndarray) -> np.ndarray:
