@@ -126,6 +126,17 @@ def test_every_object_reaches_its_place_upright_in_the_physics(demo, obj):
     assert tilt < 10.0
 
 
+def test_letting_go_leaves_the_cup_where_it_was_set_down(demo):
+    """The release does not sweep the cup: it ends within 1.5 cm of where the person aimed it
+    (opening the four fingers while the thumb stayed on the near wall pushed it 3 cm across
+    the saucer) and on the saucer as the task's criterion says (centres within 1.5 cm)."""
+    cup = next(a for a in demo.meta["truth/actions"] if a["object"] == "cup")
+    end = demo.stream("truth/object/cup/pose").x[-1, :3]
+    assert np.linalg.norm(end[:2] - np.array(cup["target"])[:2]) < 0.015
+    saucer = demo.stream("truth/object/saucer/pose").x[-1, :3]
+    assert np.linalg.norm(end[:2] - saucer[:2]) < 0.015
+
+
 def _placed(demo):
     return [a for a in demo.meta["truth/actions"] if a["placed"]]
 
