@@ -103,8 +103,9 @@ def test_the_same_seed_gives_the_same_demonstration_another_differs(short_demos)
 NOT_YET = pytest.mark.xfail(
     reason=(
         "not yet carried reliably: a pinch of a flat rim from above has its couple the wrong way"
-        " round for the weight (plate 0/4 seeds), and a 15 cm saucer is at the hand's span limit"
-        " (thumb and index at their joint limits; saucer placed on 2 of seeds 0-3)"
+        " round for the weight (plate placed on 0 of seeds 1-10), and a 15 cm saucer is at the"
+        " hand's span limit (thumb and index at their joint limits, the middle finger off it;"
+        " saucer placed on 7 of seeds 1-10, not on seed 0 that this module records)"
     ),
     strict=False,
 )
