@@ -102,19 +102,14 @@ def test_the_same_seed_gives_the_same_demonstration_another_differs(short_demos)
 
 NOT_YET = pytest.mark.xfail(
     reason=(
-        "not yet carried reliably: a pinch of a flat rim from above has its couple the wrong way"
-        " round for the weight (plate placed on 0 of seeds 1-10), and a 15 cm saucer is at the"
-        " hand's span limit (thumb and index at their joint limits, the middle finger off it;"
-        " saucer placed on 7 of seeds 1-10, not on seed 0 that this module records)"
+        "not yet carried: a pinch of a flat rim from above has its couple the wrong way round"
+        " for the weight (plate placed on 0 of seeds 0-10)"
     ),
     strict=False,
 )
 
 
-@pytest.mark.parametrize(
-    "obj",
-    [pytest.param("plate", marks=NOT_YET), pytest.param("saucer", marks=NOT_YET), "cup", "glass"],
-)
+@pytest.mark.parametrize("obj", [pytest.param("plate", marks=NOT_YET), "saucer", "cup", "glass"])
 def test_every_object_reaches_its_place_upright_in_the_physics(demo, obj):
     action = next(a for a in demo.meta["truth/actions"] if a["object"] == obj)
     pose = demo.stream(f"truth/object/{obj}/pose").x
