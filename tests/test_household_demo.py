@@ -102,18 +102,14 @@ def test_the_same_seed_gives_the_same_demonstration_another_differs(short_demos)
 
 NOT_YET = pytest.mark.xfail(
     reason=(
-        "not yet carried reliably: a pinch of a flat rim from above has its couple the wrong way"
-        " round for the weight (plate 0/4 seeds), and a 15 cm saucer is at the hand's span limit"
-        " (thumb and index at their joint limits; saucer placed on 2 of seeds 0-3)"
+        "not yet carried: a pinch of a flat rim from above has its couple the wrong way round"
+        " for the weight (plate placed on 0 of seeds 0-10)"
     ),
     strict=False,
 )
 
 
-@pytest.mark.parametrize(
-    "obj",
-    [pytest.param("plate", marks=NOT_YET), pytest.param("saucer", marks=NOT_YET), "cup", "glass"],
-)
+@pytest.mark.parametrize("obj", [pytest.param("plate", marks=NOT_YET), "saucer", "cup", "glass"])
 def test_every_object_reaches_its_place_upright_in_the_physics(demo, obj):
     action = next(a for a in demo.meta["truth/actions"] if a["object"] == obj)
     pose = demo.stream(f"truth/object/{obj}/pose").x
@@ -124,6 +120,17 @@ def test_every_object_reaches_its_place_upright_in_the_physics(demo, obj):
     w, x, y, _ = end[3:]
     tilt = np.degrees(np.arccos(np.clip(1 - 2 * (x * x + y * y), -1, 1)))
     assert tilt < 10.0
+
+
+def test_letting_go_leaves_the_cup_where_it_was_set_down(demo):
+    """The release does not sweep the cup: it ends within 1.5 cm of where the person aimed it
+    (opening the four fingers while the thumb stayed on the near wall pushed it 3 cm across
+    the saucer) and on the saucer as the task's criterion says (centres within 1.5 cm)."""
+    cup = next(a for a in demo.meta["truth/actions"] if a["object"] == "cup")
+    end = demo.stream("truth/object/cup/pose").x[-1, :3]
+    assert np.linalg.norm(end[:2] - np.array(cup["target"])[:2]) < 0.015
+    saucer = demo.stream("truth/object/saucer/pose").x[-1, :3]
+    assert np.linalg.norm(end[:2] - saucer[:2]) < 0.015
 
 
 def _placed(demo):
