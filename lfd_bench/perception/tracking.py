@@ -77,6 +77,7 @@ __all__ = [
     "TrackerConfig",
     "TrackingResult",
     "box_surface_distance",
+    "hand_contact_signals",
     "hand_point_counts",
     "nearest_hand_distance",
     "HAND_MASK_IOU",
@@ -659,8 +660,7 @@ def hand_point_counts(
     The paper's touch signal: the hand is in contact when this reaches a threshold (80 points at
     5 mm in the authors' code).
     """
-    dist = box_surface_distance(hand_points, object_poses, extent)
-    return np.sum(dist <= radius, axis=1)
+    return _counts_within(box_surface_distance(hand_points, object_poses, extent), radius)
 
 
 def nearest_hand_distance(
@@ -671,7 +671,26 @@ def nearest_hand_distance(
     The release signal: a held object is let go once this exceeds 12.5 mm (and the wrist is
     away from it).
     """
+    return _nearest(box_surface_distance(hand_points, object_poses, extent))
+
+
+def hand_contact_signals(
+    hand_points: np.ndarray,
+    object_poses: np.ndarray,
+    extent: np.ndarray,
+    radius: float = 0.005,
+) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`hand_point_counts` and :func:`nearest_hand_distance` from one computation of the
+    distances (the costly part: every hand point of every frame, 1-2 s for a demonstration)."""
     dist = box_surface_distance(hand_points, object_poses, extent)
+    return _counts_within(dist, radius), _nearest(dist)
+
+
+def _counts_within(dist: np.ndarray, radius: float) -> np.ndarray:
+    return np.sum(dist <= radius, axis=1)
+
+
+def _nearest(dist: np.ndarray) -> np.ndarray:
     return np.min(np.where(np.isnan(dist), np.inf, dist), axis=1, initial=np.inf)
 
 

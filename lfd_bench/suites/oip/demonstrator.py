@@ -35,9 +35,8 @@ from lfd_bench.perception.tracking import (
     HAND_MASK,
     HandMaskNoise,
     TrackerConfig,
-    hand_point_counts,
+    hand_contact_signals,
     mask_iou,
-    nearest_hand_distance,
     occlusion_fraction,
     track_objects,
     track_wrists,
@@ -371,8 +370,7 @@ def perceive(
         streams[f"corrected_wrist/{s}"] = Stream(t, wrist_fixed[s].astype(float))
         points = _padded(rec.hand_points[s])
         for n in names:
-            counts = hand_point_counts(points, tracked.perceived[n], extents[n])
-            dist = nearest_hand_distance(points, tracked.perceived[n], extents[n])
+            counts, dist = hand_contact_signals(points, tracked.perceived[n], extents[n])
             streams[f"hand_points/{s}/{n}"] = Stream(t, counts.astype(float))
             streams[f"hand_min_dist/{s}/{n}"] = Stream(
                 t, np.where(np.isfinite(dist), dist, NO_POINT_M)
