@@ -370,14 +370,29 @@ def _meeting_collides(chains: dict[str, list[Primitive]], ctx: PlanningContext, 
 def _target(chain: list[Primitive], t: float) -> tuple[np.ndarray, Rotation]:
     """An arm's Cartesian target at skill time ``t``: on the primitive running then, else
     held where the last one ended (or where the first starts)."""
-    current = chain[0]
-    for p in chain:
-        if p.t_start < t:  # at a boundary the earlier primitive's end: a release happens there
-            current = p
-    u = current.fraction(np.array([t]))
-    if t < chain[0].t_start:
-        u = np.zeros(1)
-    return current.position(u)[0], current.rotation(u)[0]
+    pos, rot = _targets(chain, np.array([t], dtype=float))
+    return pos[0], rot[0]
+
+
+def _targets(chain: list[Primitive], ts: np.ndarray) -> tuple[np.ndarray, Rotation]:
+    """:func:`_target` at many skill times at once (positions (N, 3), N rotations): the plan's
+    clock warp and its TCP reference ask for thousands, and a slerp costs about as much for one
+    time as for a thousand. The values are exactly those of one call per time."""
+    ts = np.asarray(ts, dtype=float)
+    current = np.zeros(len(ts), dtype=int)
+    for i, p in enumerate(chain):
+        current[p.t_start < ts] = i  # at a boundary the earlier primitive's end: a release
+    pos = np.empty((len(ts), 3))
+    order, rotations = [], []
+    for i in np.unique(current):
+        at = np.flatnonzero(current == i)
+        u = chain[i].fraction(ts[at])
+        u[ts[at] < chain[0].t_start] = 0.0
+        pos[at] = chain[i].position(u)
+        order.append(at)
+        rotations.append(chain[i].rotation(u))
+    rot = Rotation.concatenate(rotations)[np.argsort(np.concatenate(order))]
+    return pos, rot
 
 
 def _pose(pos: np.ndarray, rot: Rotation) -> Pose:
@@ -410,15 +425,12 @@ def idle_warp(
     his, spent holding still while the other hand worked or making keyframe gestures."""
     skill_t = np.arange(t_begin, t_end + IDLE_STEP_S, IDLE_STEP_S)
     skill_t[-1] = t_end
-    targets = {a: [_target(chains[a], float(t)) for t in skill_t] for a in ARMS}
-    pos = {a: np.array([p for p, _ in targets[a]]) for a in ARMS}
-    rot = {a: [r for _, r in targets[a]] for a in ARMS}
     step = np.diff(skill_t)
     moving = np.zeros(len(step), dtype=bool)
     for a in ARMS:
-        dp = np.linalg.norm(np.diff(pos[a], axis=0), axis=1)
-        dr = np.array([(r0.inv() * r1).magnitude() for r0, r1 in zip(rot[a][:-1], rot[a][1:],
-                                                                       strict=True)])  # fmt: skip
+        pos, rot = _targets(chains[a], skill_t)
+        dp = np.linalg.norm(np.diff(pos, axis=0), axis=1)
+        dr = (rot[:-1].inv() * rot[1:]).magnitude()
         moving |= (dp > IDLE_SPEED_M_S * step) | (dr > np.radians(1.0) * step)
     kept = np.empty(len(step))
     idle_for = 0.0
@@ -478,11 +490,9 @@ def plan_skill(
             on_skill = np.interp(dense + pa, plan_t, skill_t)
             for arm_i, a in enumerate(ARMS):
                 ts, poses = reference[arm_i]
-                for t, ts_skill in zip(dense, on_skill, strict=True):
-                    pos, rot = _target(chains[a], float(ts_skill))
-                    ts.append(clock + float(t))
-                    xyzw = rot.as_quat()
-                    poses.append(np.concatenate([pos, xyzw[[3, 0, 1, 2]]]))
+                pos, rot = _targets(chains[a], on_skill)
+                ts.extend(clock + float(t) for t in dense)
+                poses.extend(np.concatenate([pos, rot.as_quat()[:, [3, 0, 1, 2]]], axis=1))
             clock += pb - pa
             q = qs[-1]
         if i < len(events):
