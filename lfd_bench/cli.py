@@ -164,6 +164,23 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
 
 
+def _split_args(s: argparse.ArgumentParser) -> None:
+    """What a suite-wide run takes (``reproduce``, ``compare``): trials, seed and split, and
+    where the trials run."""
+    s.add_argument(
+        "--trials", type=_int_at_least("--trials", 1), help="trials per task (default: the paper's)"
+    )
+    s.add_argument("--seed", type=_seed, help="master seed (only with --split fresh)")
+    s.add_argument(
+        "--split",
+        choices=("paper", "fresh"),
+        default="paper",
+        help="paper: the frozen seed behind the baselines; fresh: a new seed",
+    )
+    s.add_argument("--workers", type=_int_at_least("--workers", 1), default=2)
+    _executor_args(s)
+
+
 def _executor_args(s: argparse.ArgumentParser) -> None:
     s.add_argument(
         "--executor",
@@ -253,18 +270,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     s = sub.add_parser("reproduce", help="a paper's table: all its tasks and learners")
     s.add_argument("suite", help="suite name or 'all'")
-    s.add_argument(
-        "--trials", type=_int_at_least("--trials", 1), help="trials per task (default: the paper's)"
-    )
-    s.add_argument("--seed", type=_seed, help="master seed (only with --split fresh)")
-    s.add_argument(
-        "--split",
-        choices=("paper", "fresh"),
-        default="paper",
-        help="paper: the frozen seed behind the baselines; fresh: a new seed",
-    )
-    s.add_argument("--workers", type=_int_at_least("--workers", 1), default=2)
-    _executor_args(s)
+    _split_args(s)
     s.add_argument("--out", type=Path, help="run directory (default runs/<suite>-<split>-<seed>)")
     s.add_argument("--json", type=Path, help="also write the summary here")
     s.add_argument("--resume", action="store_true", help="continue a run in --out")
@@ -284,18 +290,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="comma-separated learners, e.g. dmp,waypoint-replay, or 'all' (every registered "
         "learner); cells a learner cannot run are marked n/a (lfd-bench list --matrix)",
     )
-    s.add_argument(
-        "--trials", type=_int_at_least("--trials", 1), help="trials per task (default: the paper's)"
-    )
-    s.add_argument("--seed", type=_seed, help="master seed (only with --split fresh)")
-    s.add_argument(
-        "--split",
-        choices=("paper", "fresh"),
-        default="paper",
-        help="paper: the frozen seed behind the baselines; fresh: a new seed",
-    )
-    s.add_argument("--workers", type=_int_at_least("--workers", 1), default=2)
-    _executor_args(s)
+    _split_args(s)
     s.add_argument(
         "--out", type=Path, help="run directory (default runs/compare-<target>-<split>-<seed>)"
     )
