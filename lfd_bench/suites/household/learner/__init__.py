@@ -11,6 +11,8 @@ centre G, finger forces, force coupling Dc (eq. 1), virtual fingers, Barrett pos
 pose), :mod:`.macro_ops` (the STRIPS-like macro-operator tree, Fig. 3) and :mod:`.supervisor`
 (the human's comments: accepted, rejected and corrected hypotheses, §5).
 
-Execution: :mod:`.mobile`, :mod:`.localization`, :mod:`.force_rules`, :mod:`.learner` and
+Execution: :mod:`.mobile`, :mod:`.localization`, :mod:`.force_rules`, :mod:`.room_map`,
+:mod:`.program`, :mod:`.arm_model`, :mod:`.trial_planner`, :mod:`.pick_place`, :mod:`.fitting`,
+:mod:`.learner` (the registration) and
 :mod:`.replay`.
 """

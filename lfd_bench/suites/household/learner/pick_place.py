@@ -1,0 +1,241 @@
+"""The macro-ops program's pick and place operations on the robot (Ehrenmann, Zöllner, Rogalla
+and Dillmann 2002, §3 Fig. 3: pick → approach, grasp, disapproach; place → approach, ungrasp,
+disapproach; each phase under its context rule, §4, :mod:`.force_rules`)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from lfd_bench.exceptions import PlanningError
+from lfd_bench.geometry import Pose, quat_yaw, yaw_quat
+from lfd_bench.planning.plan import HandSegment
+from lfd_bench.sim.robots import RobotSpec
+from lfd_bench.suites.household.learner import force_rules as rules
+from lfd_bench.suites.household.learner.program import PickPlace
+from lfd_bench.suites.household.learner.trial_planner import BASE_TRIES, TrialPlanner
+
+PRE_GRASP_M = 0.12
+"""How far back along the approach the hand is pre-shaped before the guarded approach: the
+open Barrett fingers reach about 5 cm past the TCP, a cup's wall is 4 cm from its axis, and the
+localisation and tracking errors take another 1-2 cm."""
+LIFT_BACK_M = 0.04
+"""Retract after grasping: back along the approach by this much ..."""
+LIFT_UP_M = 0.08
+"""... and up by this much (the object leaves its support)."""
+ABOVE_PLACE_M = 0.05
+"""The guarded put-down starts this high above the demonstrated put-down height."""
+RELEASE_BACK_M = 0.08
+RELEASE_UP_M = 0.08
+"""Retract after letting go: back along the approach and up."""
+TRANSFER_REACH_M = 0.3
+"""The part of the demonstrated transfer within this distance of the put-down is followed (in
+chunks) after the drive: the approach to the place as the person made it."""
+REPLAY_STEP_M = 0.05
+"""The replay baseline's transfer keeps a point every this many metres (no chunking)."""
+TRANSFER_SPEED_M_S = 0.2
+"""Fastest a transfer chunk is executed (m/s): the person's carrying speed is faster than a
+careful robot's."""
+
+# The macro-ops program on the robot.
+# ------------------------------------------------------------------------------------------------
+
+
+def pre_posture(robot: RobotSpec, posture: str) -> str:
+    """The pre-shape of a closing posture: ``<posture>_pre`` if the hand has it, else ``open``."""
+    return f"{posture}_pre" if f"{posture}_pre" in robot.hand.postures else "open"
+
+
+HAND_TURNS = {"tripod": 3, "circular": 3}
+"""Closing postures of the Barrett-like hand that look the same turned about the approach axis:
+with the spread at 60 deg its three fingers stand 120 deg apart (robot.py's ``SPREAD_TRIPOD``),
+so a third of a turn is the same grasp."""
+GRASP_RAISES_M = (0.0, 0.02)
+"""Heights (m, along the object's z) the mapped grasp is tried at, the demonstrated first."""
+OBJECT_TURNS = 8
+"""Headings tried about a round object's axis (``yaw_symmetry = 0``): every 45 deg."""
+
+
+def _turns(n: int) -> list[float]:
+    """Angles of an n-fold symmetry, nearest the demonstrated first (0, +, -, ...)."""
+    steps = [0, *(k * sign for k in range(1, n // 2 + 1) for sign in (1, -1))]
+    seen, out = set(), []
+    for k in steps:
+        a = float(np.arctan2(np.sin(2 * np.pi * k / n), np.cos(2 * np.pi * k / n)))
+        if round(a, 6) not in seen:
+            seen.add(round(a, 6))
+            out.append(a)
+    return out
+
+
+def grasp_variants(action: PickPlace, yaw_symmetry: int) -> list[tuple[Pose, np.ndarray]]:
+    """The mapped grasp and the grasps that are the same to the object and the hand: turned
+    about a symmetric object's axis, and about the approach axis of a symmetric closing
+    posture, the demonstrated one first, then all of them raised a little
+    (:data:`GRASP_RAISES_M`). Our addition (the paper maps one grasp): the robot stands where it
+    can, not where the person stood, a round cup is the same cup turned, and the robot's palm is
+    thicker than the person's, so a hand held level at the person's height can hit the
+    counter. Each comes with its approach direction in the object's frame."""
+    object_turns = _turns(OBJECT_TURNS if yaw_symmetry == 0 else max(1, yaw_symmetry))
+    hand_turns = _turns(HAND_TURNS.get(action.posture, 1))
+    out = []
+    for dz in GRASP_RAISES_M:
+        for yaw in object_turns:
+            for roll in hand_turns:
+                turn_obj = Pose(np.array([0.0, 0.0, dz]), yaw_quat(yaw))
+                turn_hand = Pose(np.zeros(3), _about_z(roll))
+                rel = turn_obj @ action.grasp_in_object @ turn_hand
+                out.append((rel, turn_obj.rotation @ action.approach_in_object))
+    return out
+
+
+def _about_z(angle: float) -> np.ndarray:
+    return yaw_quat(angle)
+
+
+def pre_grasp_distance(rel: Pose, approach: np.ndarray) -> float:
+    """How far back along the approach the pre-grasp stands from the grasp (m): PRE_GRASP_M,
+    plus however far the grasp's TCP goes past the object's origin along the approach. A side
+    wrap's TCP (the pinch point, 10 cm out from the palm) ends 7 cm past the glass's axis; 12 cm
+    back from there the straight pre-shaped fingertips, 2 cm past the TCP, stood inside the
+    glass's wall, and the move to the pre-grasp clipped its rim with F3 (127 N, seed 7 with 5 mm
+    perception noise)."""
+    a = np.asarray(approach, dtype=float)
+    depth = float(np.asarray(rel.pos, dtype=float) @ (a / np.linalg.norm(a)))
+    return PRE_GRASP_M + max(0.0, depth)
+
+
+def backed_off(hand: Pose, back: float, up: float) -> Pose:
+    """The hand moved back along its approach (its z axis) by ``back`` and raised until it is
+    ``up`` above where it was (a hand that came from above is raised by the back-off itself)."""
+    a = hand.rotation[:, 2]
+    pos = np.asarray(hand.pos) - a * back
+    rise = pos[2] - hand.pos[2]
+    return Pose(pos + (0.0, 0.0, max(0.0, up - rise)), hand.quat)
+
+
+def pick(tp: TrialPlanner, action: PickPlace, obj: Pose, yaw_symmetry: int = 1) -> Pose:
+    """Drive to the object's support, pre-shape, approach (guarded), grasp, retract, carry.
+    Returns the grasp used (the TCP in the object's frame: one of :func:`grasp_variants`)."""
+    support = tp.room.support_under(obj.pos[:2])
+    tp.joint_move("tuck", tp.tuck)
+    failures = []
+    for rel, approach in grasp_variants(action, yaw_symmetry):
+        grasp = obj @ rel
+        a = obj.rotation @ approach
+        pre = Pose(grasp.pos - a * pre_grasp_distance(rel, approach), grasp.quat)
+        lift = backed_off(grasp, LIFT_BACK_M, LIFT_UP_M)
+        try:
+            base, (q_pre, _q_grasp, _q_lift) = tp.base_for(support, (pre, grasp, lift), tp.tuck,
+                                                           max_tries=BASE_TRIES)  # fmt: skip
+            break
+        except PlanningError as exc:
+            failures.append(str(exc))
+    else:
+        raise PlanningError(f"pick {action.object}: {failures[0]}")
+    tp.drive(f"drive to {support.name}", base)
+    tp.hand(HandSegment("pre-shape", pre_posture(tp.robot, action.posture), rules.GRASP_S))
+    tp.joint_move("to pre-grasp", q_pre)
+    motion = tp.motion()
+    tp._add(rules.settle(motion, tp.q_arm))
+    tp._add(rules.approach(motion, tp.q_arm, pre, grasp))
+    # The approach may have stopped short: the executor shifts the next segment to start where
+    # the arm really is.
+    tp.hand(rules.grasp(action.posture))
+    tp.carrying = action.object
+    tp._add(motion.line("lift", tp.q_arm, grasp, lift))
+    tp.joint_move("carry", tp.carry_pose(lift), check=False)
+    return rel
+
+
+def place(tp: TrialPlanner, action: PickPlace, grasp_in_object: Pose, yaw_symmetry: int = 1,
+          follow_transfer: bool = True, guarded: bool = True, chunked: bool = True,
+          ) -> None:  # fmt: skip
+    """Drive to the target support, follow the chunked transfer, lower (guarded), open,
+    retract, tuck. A round object may be put down turned about its axis (the hand then comes
+    from where the robot can stand)."""
+    if action.target in tp.placed:  # an object put down before (a saucer): where it was put
+        frame = tp.placed[action.target]
+        support = tp.room.support_under(frame.pos[:2])
+    elif action.target in tp.room.supports:
+        support = tp.room.supports[action.target]
+        frame = support.frame
+    elif action.target in tp.estimates:  # an object the plan has not moved: where it was seen
+        frame = _upright(tp.estimates[action.target])
+        support = tp.room.support_under(frame.pos[:2])
+    else:
+        raise PlanningError(f"no support {action.target!r} in the room map")
+    demo_goal = frame @ action.place_in_support
+    turns = _turns(OBJECT_TURNS) if yaw_symmetry == 0 else [0.0]
+    failures = []
+    options = [(yaw, follow) for follow in dict.fromkeys((follow_transfer, False)) for yaw in turns]
+    for yaw, follow in options:
+        goal_obj = Pose(demo_goal.pos, (Pose(np.zeros(3), yaw_quat(yaw)) @ demo_goal).quat)
+        hand = goal_obj @ grasp_in_object
+        above = Pose(hand.pos + (0.0, 0.0, ABOVE_PLACE_M), hand.quat)
+        release = backed_off(hand, RELEASE_BACK_M, RELEASE_UP_M)
+        waypoints = transfer_waypoints(action, frame, above, chunked) if follow else []
+        poses = [*(p for p, _ in waypoints), above, hand, release]
+        try:
+            base, qs = tp.base_for(support, poses, tp.q_arm, max_tries=BASE_TRIES)
+            break
+        except PlanningError as exc:
+            failures.append(str(exc))
+    else:
+        raise PlanningError(f"place {action.object}: {failures[0]}")
+    if follow_transfer and not follow:  # the demonstrated transfer is out of reach: straight in
+        tp.info["transfers_dropped"] = tp.info.get("transfers_dropped", 0.0) + 1.0
+    tp.drive(f"drive to {support.name}", base)
+    tp.joint_move("to transfer", qs[0], check=False)
+    motion = tp.motion()
+    start = poses[0]
+    for i, (point, speed) in enumerate(waypoints[1:] + [(above, rules.MOVE_SPEED_M_S)]):
+        if np.linalg.norm(point.pos - start.pos) < 1e-3:
+            continue
+        tp._add(motion.line(f"transfer {i + 1}", tp.q_arm, start, point, speed))
+        start = point
+    if guarded:
+        tp._add(rules.settle(motion, tp.q_arm))
+        tp._add(rules.place(motion, tp.q_arm, above, hand))
+    else:
+        tp._add(motion.line("put down", tp.q_arm, above, hand))
+    tp.hand(rules.release())
+    tp.carrying = None
+    tp._add(motion.line("retract", tp.q_arm, hand, release))
+    tp.placed[action.object] = goal_obj
+    tp.put(action.object, goal_obj)
+    tp.joint_move("tuck", tp.tuck)
+
+
+def transfer_waypoints(action: PickPlace, frame: Pose, above: Pose, chunked: bool = True
+                       ) -> list[tuple[Pose, float]]:  # fmt: skip
+    """The demonstrated transfer's end, chunked by direction and speed (§4), as hand poses
+    ending at ``above`` (the put-down's start), each with its chunk's speed; unchunked
+    (``chunked=False``, the replay baseline): every resampled point, at the path's speed."""
+    tr = np.asarray(action.transfer, dtype=float)
+    if len(tr) < 3:
+        return [(above, rules.MOVE_SPEED_M_S)]
+    points = tr[:, 1:] @ frame.rotation.T  # support axes -> world, from the put-down's start
+    near = np.linalg.norm(points, axis=1) <= TRANSFER_REACH_M
+    first = int(np.argmax(near)) if near.any() else len(points) - 1
+    t, p = tr[first:, 0], points[first:]
+    if len(t) < 3:
+        return [(above, rules.MOVE_SPEED_M_S)]
+    if not chunked:
+        t, resampled = rules.resample_path(t, p, REPLAY_STEP_M)
+        speeds = np.linalg.norm(np.diff(resampled, axis=0), axis=1) / np.maximum(np.diff(t), 1e-6)
+        out = [(Pose(above.pos + resampled[0], above.quat), rules.MOVE_SPEED_M_S)]
+        out += [(Pose(above.pos + r, above.quat), float(np.clip(v, 0.03, TRANSFER_SPEED_M_S)))
+                for r, v in zip(resampled[1:], speeds, strict=True)]  # fmt: skip
+        out[-1] = (above, out[-1][1])
+        return out
+    resampled, chunks = rules.chunk_transfer(t, p)
+    out = [(Pose(above.pos + resampled[0], above.quat), rules.MOVE_SPEED_M_S)]
+    for c in chunks:
+        out.append((Pose(above.pos + resampled[c.end], above.quat),
+                    float(min(max(c.speed_m_s, 0.03), TRANSFER_SPEED_M_S))))  # fmt: skip
+    out[-1] = (above, out[-1][1])
+    return out
+
+
+def _upright(pose: Pose) -> Pose:
+    return Pose(np.asarray(pose.pos, dtype=float), yaw_quat(quat_yaw(pose.quat)))

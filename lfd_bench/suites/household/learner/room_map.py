@@ -1,0 +1,113 @@
+"""The household room as the robot's planners know it: the laser's static map, the movable
+table's outlines, the drive's obstacles and the supports things stand on
+(Ehrenmann, Zöllner, Rogalla and Dillmann 2002, §6: ALBERT "moves freely" in a household
+environment it has a map of)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
+from typing import Any
+
+import numpy as np
+
+from lfd_bench.geometry import Pose, quat_yaw, yaw_quat
+from lfd_bench.suites.household.learner.localization import (
+    MapRect,
+)
+
+# ------------------------------------------------------------------------------------------------
+# The room, as the planners need it.
+# ------------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Support:
+    """A surface things are picked from and put on (a counter, the table): its footprint and
+    top height."""
+
+    name: str
+    rect: MapRect
+    top_z: float
+
+    @property
+    def frame(self) -> Pose:
+        """The support's frame: centre of its top, x along its rectangle's x."""
+        return Pose(np.array([self.rect.cx, self.rect.cy, self.top_z]), yaw_quat(self.rect.yaw))
+
+
+@dataclass(frozen=True)
+class RoomMap:
+    """What the robot knows of the room: the laser's static map, the movable table's outlines
+    (its own frame), the drive's obstacles and the supports, for a table pose (map frame)."""
+
+    laser: tuple[MapRect, ...]
+    """What the laser sees of the room that never moves (walls, counter, cupboard)."""
+    table_laser: tuple[MapRect, ...]
+    """What it sees of the table and its chairs, in the table's frame."""
+    table_nominal: np.ndarray
+    """(x, y, yaw) of the table where the map has it."""
+    table: np.ndarray
+    """(x, y, yaw) of the table as the robot believes it now stands."""
+    obstacles: tuple[MapRect, ...]
+    supports: dict[str, Support]
+
+    def support_under(self, xy: np.ndarray) -> Support:
+        """The support whose footprint holds ``xy`` (nearest if none does)."""
+        from lfd_bench.suites.household.learner.mobile import rect_distance
+
+        return min(self.supports.values(), key=lambda s: float(rect_distance(s.rect, xy)[0]))
+
+
+def _rect(box: Any) -> MapRect:
+    return MapRect(float(box.center[0]), float(box.center[1]), float(box.half[0]),
+                   float(box.half[1]), float(box.yaw))  # fmt: skip
+
+
+def _planar(pose: Pose) -> np.ndarray:
+    return np.array([pose.pos[0], pose.pos[1], quat_yaw(pose.quat)])
+
+
+def _pose3(xyyaw: Sequence[float]) -> Pose:
+    return Pose(np.array([xyyaw[0], xyyaw[1], 0.0]), yaw_quat(float(xyyaw[2])))
+
+
+LASER_HEIGHT_M = 0.3
+"""Height of the laser's plane (the robot's ``LASER_POS``): the boxes spanning it are mapped."""
+CHAIR_BASE_HALF_M = 0.2
+"""Half size of a chair's base under its seat, what the laser's plane cuts (the scene file's
+``chair_*_base``: 0.4 m square under a 0.45 m seat); ``room.CHAIRS`` are the seats."""
+
+
+def room_map(table: Sequence[float] | None = None) -> RoomMap:
+    """The household room as the robot's map (:mod:`lfd_bench.suites.household.room`), the
+    table at ``table`` (x, y, yaw; None: where the map has it)."""
+    from lfd_bench.suites.household import room
+
+    nominal = _planar(room.table_pose(None))
+    where = nominal if table is None else np.asarray(table, dtype=float)
+    table_pose = _pose3(where)
+    static = tuple(
+        _rect(b) for b in (*room.WALLS, room.COUNTER, room.CUPBOARD)
+        if b.bottom <= LASER_HEIGHT_M <= b.top
+    )  # fmt: skip
+    chairs = tuple(replace_half(c, CHAIR_BASE_HALF_M) for c in room.CHAIRS)
+    table_laser = tuple(_rect(b) for b in (*room.TABLE_LEGS, *chairs))
+    supports = {
+        "counter": Support("counter", _rect(room.COUNTER), room.COUNTER.top),
+        "table": Support("table", _rect(room.TABLE.moved(table_pose)), room.TABLE.top),
+        "shelf": Support("shelf", _rect(room.SHELF), room.SHELF.top),
+        "tray": Support("tray", _rect(room.TRAY), room.TRAY.top),
+    }
+    return RoomMap(
+        laser=static,
+        table_laser=table_laser,
+        table_nominal=nominal,
+        table=where,
+        obstacles=tuple(_rect(b) for b in room.obstacles(table_pose)),
+        supports=supports,
+    )
+
+
+def replace_half(box: Any, half: float) -> Any:
+    return replace(box, half=(half, half))
