@@ -38,6 +38,13 @@ class HandSegment:
     duration: float
     arm: int = 0
     """Which arm's hand (index in the robot's ``arms``)."""
+    yield_m_s_per_n: float = 0.0
+    """While the hand moves, the arm gives way to the force on the hand (the force sensor of
+    :attr:`yield_sensor`, relative to its reading before the contact: at the start of the guarded
+    move this segment follows, else at this segment's start) at this speed per
+    newton in every direction: a zero-force (admittance) hold, so closing fingers centre the
+    hand on what they close on instead of shoving it (0: the arm holds stiffly)."""
+    yield_sensor: str = "wrist_force"
 
 
 @dataclass(frozen=True)
@@ -60,6 +67,15 @@ class GuardedSegment:
     """How long the condition must hold before the move stops: the arm's own acceleration
     (the set-point starting to move) shakes the wrist reading for a few milliseconds, contact
     pushes for good."""
+    filter_s: float = 0.0
+    """Time constant (s) of a first-order low-pass filter on the force reading the condition
+    is checked on, as a real force/torque sensor's is filtered (0: the raw reading). A
+    filtered guard stops on a short hard contact (a knock, a bounce) that a debounce on the raw
+    reading lets through: a pulse of force F lasting T raises the filtered reading by about
+    F T / filter_s."""
+    yield_m_s_per_n: float = 0.0
+    """Across ``direction`` the arm gives way to the (filtered) force at this speed per newton
+    (an admittance: zero force control across the move; 0: position control only)."""
 
     @property
     def duration(self) -> float:

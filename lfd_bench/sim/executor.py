@@ -7,7 +7,8 @@ lagging by kv/kp seconds' worth of motion. A robot whose joint controllers are P
 ``servo_integral``) gets the integral term too, updated at every physics step
 (:class:`~lfd_bench.sim.servo.IntegralAction`). Hand segments set the hand's posture and hold
 the arm.
-Guarded segments stream like arm segments but end early when their force condition holds; the arm
+Guarded segments stream like arm segments but end early when their (low-pass filtered) force
+condition holds, and may give way across their direction to the force (an admittance); the arm
 then holds where it stopped, and the next joint segment is shifted to start there (the shift fading
 out over that segment), so the plan does not jump back to where the guarded move was headed.
 Segments of any other type are refused (:class:`~lfd_bench.exceptions.InvalidPlanError`). After the
@@ -149,8 +150,22 @@ class Executor:
     def _hand(self, segment: HandSegment, trace: Trace) -> np.ndarray:
         s = self.scene
         s.set_hand(segment.arm, segment.posture)
+        rate = segment.yield_m_s_per_n
+        start = None
+        if rate > 0:  # the reference: before the contact the last guarded move ended on
+            start = self._free_force.get(segment.yield_sensor)
+            if start is None:
+                start = self._force_world(segment.yield_sensor)
+        hold = np.array(self._hold, dtype=float)
         for _ in range(self._steps(segment)):
-            self._step(trace, self._hold)
+            self._step(trace, hold)
+            if start is not None:  # zero-force hold: the arm follows the force on the hand
+                hold = hold + self._yield((self._force_world(segment.yield_sensor) - start)
+                                          * rate * self.dt)  # fmt: skip
+        if start is not None:
+            self._hold = hold
+            self._stopped = hold  # the next joint segment starts where the arm gave way to
+        self._free_force = {}
         if segment.posture != "open":  # a close (or a pre-shape): log what the hand now holds
             s.record_grasp(segment.arm)
         return self._hold
@@ -160,20 +175,47 @@ class Executor:
         direction = np.asarray(segment.direction, dtype=float)
         direction = direction / np.linalg.norm(direction)
         start = self._force_world(segment.sensor)
+        self._free_force = {segment.sensor: start}
         needed = max(1, int(round(segment.debounce_s / self.dt)))
+        gain = 1.0 - np.exp(-self.dt / segment.filter_s) if segment.filter_s > 0 else 1.0
         held = 0
+        force = np.zeros(3)
+        offset = np.zeros(segment.q.shape[1])
         for target, feed_forward in zip(
             *self._setpoints(segment, self._steps(segment)), strict=True
         ):
-            self._step(trace, target, feed_forward)
-            pushed = float((self._force_world(segment.sensor) - start) @ direction)
+            self._step(trace, target + offset, feed_forward)
+            raw = self._force_world(segment.sensor) - start
+            force += gain * (raw - force)  # first-order low-pass (gain 1: the raw reading)
+            pushed = float(force @ direction)
+            if segment.yield_m_s_per_n > 0:
+                across = force - pushed * direction
+                offset += self._yield(across * segment.yield_m_s_per_n * self.dt)
             held = held + 1 if pushed > segment.threshold else 0
             if held >= needed:
                 trace.guard_stops.append((segment.name, float(s.data.time)))
                 stopped = s.arm_q()
                 self._stopped = stopped
                 return stopped
+        if np.any(offset):  # the next segment starts where the yielding arm ended
+            self._stopped = segment.q[-1] + offset
+            return self._stopped
         return segment.q[-1]
+
+    def _yield(self, dx: np.ndarray) -> np.ndarray:
+        """Joint offsets (plan vector) that move the TCP by ``dx`` (world, m) with the arm's
+        joints only (a mobile base stays on its set-point): damped least squares on the TCP's
+        positional Jacobian."""
+        s = self.scene
+        m, d = s.model, s.data
+        jac = np.zeros((3, m.nv))
+        mujoco.mj_jacSite(m, d, jac, None, s.tcp_site)
+        nb = len(s.robot.base_joints)
+        j = jac[:, s.arm_dof[nb:]]
+        dq = j.T @ np.linalg.solve(j @ j.T + 1e-4 * np.eye(3), dx)
+        out = np.zeros(len(s.arm_dof))
+        out[nb:] = dq
+        return out
 
     def _force_world(self, sensor: str) -> np.ndarray:
         """A force sensor's reading in world axes (MuJoCo reports it in the site's frame, as
@@ -190,6 +232,9 @@ class Executor:
         trace = Trace()
         start = float(s.data.time)
         self._hold = s.data.ctrl[s.arm_act].copy()
+        self._free_force: dict[str, np.ndarray] = {}
+        """The force reading a guarded move started from (before its contact), for the hand
+        segment right after it to yield relative to."""
         self._stopped: np.ndarray | None = None
         """Joints where the last guarded move stopped, until the next joint segment starts."""
         if self._integral is not None:
@@ -209,6 +254,8 @@ class Executor:
                     f"the executor follows {', '.join(t.__name__ for t in self._dispatch)}"
                 )
             self._hold = follow(self, segment, trace)
+            if not isinstance(segment, GuardedSegment | HandSegment):
+                self._free_force = {}
         trace.execution_s = float(s.data.time) - start
         for _ in range(int(round(SETTLE_S / self.dt))):  # at the last set-point, no feed-forward
             self._step(trace, self._hold)

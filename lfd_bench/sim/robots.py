@@ -14,7 +14,7 @@ through the same executor; joints that no plan moves (a torso lift, a head) are 
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -43,6 +43,10 @@ class HandSpec:
     """Opening (m) above which the hand counts as having let go (a success-check threshold)."""
     tcp_site: str = "pinch"
     """Site of the tool centre point (Menagerie's ``pinch`` convention)."""
+    posture_force_limits: dict[str, tuple[float, ...]] = field(default_factory=dict)
+    """Optional, per posture: each actuator's force (torque) limit while that posture is
+    commanded, as a hand controller sets its motors' current limits per grasp (NaN: the MJCF's
+    ``forcerange``). A posture not listed runs at the MJCF's limits."""
 
     def __post_init__(self) -> None:
         for name in ("open", "closed"):
@@ -54,6 +58,24 @@ class HandSpec:
                     f"hand {self.model_file!r} posture {name!r} has {len(values)} values for "
                     f"{len(self.actuators)} actuators"
                 )
+        for name, limits in self.posture_force_limits.items():
+            if name not in self.postures or len(limits) != len(self.actuators):
+                raise ValueError(
+                    f"hand {self.model_file!r}: force limits of {name!r} need a posture of that "
+                    f"name and one value per actuator"
+                )
+
+    def force_limits(self, name: str, default: np.ndarray) -> np.ndarray:
+        """(N, 2) actuator force ranges while posture ``name`` is commanded: ``default`` (the
+        MJCF's) where the posture sets no limit."""
+        limits = self.posture_force_limits.get(name)
+        if limits is None:
+            return default
+        lim = np.asarray(limits, dtype=float)
+        out = np.array(default, dtype=float)
+        given = np.isfinite(lim)
+        out[given] = np.column_stack([-lim[given], lim[given]])
+        return out
 
     def posture(self, name: str) -> np.ndarray:
         try:

@@ -206,6 +206,9 @@ class Scene:
         self.hand_acts = np.array(
             [[m.actuator(f"{p}{a}").id for a in hand.actuators] for p in prefixes], dtype=int
         )
+        self._hand_forcerange = m.actuator_forcerange[self.hand_acts].copy()
+        """The hands' MJCF force ranges (per arm, per actuator): a posture with its own limits
+        (:attr:`HandSpec.posture_force_limits`) sets them while commanded."""
         self.tcp_sites = np.array([m.site(f"{p}{hand.tcp_site}").id for p in prefixes])
         self.gripper_roots = np.array([prefixed_root(m, p) for p in prefixes])
         # The first arm's, for single-arm code (kinesthetic teaching, the gymnasium env).
@@ -312,7 +315,8 @@ class Scene:
         self.set_arm(self.robot.home_array)
         self.data.qpos[self.fixed_qpos] = self.fixed_values
         self.data.ctrl[self.fixed_act] = self.fixed_values
-        self.data.ctrl[self.hand_acts] = self.robot.hand.posture("open")
+        for arm in range(len(self.hand_acts)):
+            self.set_hand(arm, "open")
         self.demonstrator.reset(self)
         for body in self.fixture_bodies:
             self.set_fixture_offset(body, placement.get(fixture_key(body), Pose.identity()))
@@ -603,7 +607,12 @@ class Scene:
 
     def set_hand(self, arm: int, posture: str) -> None:
         """Command a named posture of an arm's hand (``open``, ``closed``, a pre-shape)."""
-        self.data.ctrl[self.hand_acts[arm]] = self.robot.hand.posture(posture)
+        hand = self.robot.hand
+        self.data.ctrl[self.hand_acts[arm]] = hand.posture(posture)
+        acts = self.hand_acts[arm]
+        self.model.actuator_forcerange[acts] = hand.force_limits(
+            posture, self._hand_forcerange[arm]
+        )
 
     def particle_names(self, obj: str) -> list[str]:
         return self.task.object(obj).instances

@@ -81,6 +81,24 @@ HAND_POSTURES: dict[str, tuple[float, ...]] = {
 }
 """Named hand set-points (spread, F1, F2, F3) in rad; see the module docstring."""
 
+FINGER_TORQUE = 2.5
+"""Proximal motor torque limit (N m) of one finger (barrett_hand.xml's ``forcerange``)."""
+PAIRED_FINGER_TORQUE = FINGER_TORQUE / 2
+"""Each of F1 and F2's limit (N m) in the prismatic wrap, where they act as one virtual finger
+against F3 across a held object: Ehrenmann et al. (2002), §4, map
+a two-group grasp so that "two robot fingers act as one", and one virtual finger squeezes as
+hard as the one opposite it. At full torque on both, F1 and F2 pushed a 7 cm glass with twice
+F3's force: F3 gave way, the glass was shoved across the counter and tipped onto its edge,
+which pressed the counter with 90 N (41.7 times its weight; seed 101); at half torque the
+same grasp loads the counter with 5.4 weights. (The BH8's controller sets each motor's
+current limit, approx.) Not in the rim pinches (precision, tripod): there F1 and F2 lift the
+disk under its rim against F3 pressing on top and its weight, and at half torque the plate
+stayed on the counter (tests/test_household_models.py)."""
+POSTURE_FORCE_LIMITS: dict[str, tuple[float, ...]] = {
+    name: (np.nan, PAIRED_FINGER_TORQUE, PAIRED_FINGER_TORQUE, np.nan) for name in ("prismatic",)
+}
+"""Force limits (spread, F1, F2, F3; NaN: the MJCF's) while a posture is commanded."""
+
 GRASP_TYPES = ("precision", "tripod", "circular", "prismatic")
 """The robot's grasp types; each has a closing posture of its name and a pre-shape
 ``<type>_pre``."""
@@ -106,8 +124,10 @@ def fingertip(theta: float) -> tuple[float, float]:
     ``theta``: how far it has moved towards the tool axis from its base's 0.05 m, and where it
     is along the axis from the flange (straight links, distal coupled at 0.344)."""
     travel = PROXIMAL_LENGTH * np.sin(theta) + DISTAL_LENGTH * np.sin((1 + DISTAL_RATIO) * theta)
-    along = FINGER_BASE_Z + PROXIMAL_LENGTH * np.cos(theta) + DISTAL_LENGTH * np.cos(
-        (1 + DISTAL_RATIO) * theta
+    along = (
+        FINGER_BASE_Z
+        + PROXIMAL_LENGTH * np.cos(theta)
+        + DISTAL_LENGTH * np.cos((1 + DISTAL_RATIO) * theta)
     )
     return float(travel), float(along)
 
@@ -124,9 +144,7 @@ TIP_CLEARANCE = 0.006
 """Least gap (m) between the open fingertips and the support in a grasp from above."""
 
 
-def top_grasp_pose(
-    grasp: str, base: np.ndarray, height: float, closing_yaw: float
-) -> Pose:
+def top_grasp_pose(grasp: str, base: np.ndarray, height: float, closing_yaw: float) -> Pose:
     """Flange pose of a power grasp from above (``prismatic`` or ``circular``) on an object
     standing with its base centre at ``base`` (world, m) and ``height`` tall: the tool axis
     straight down, the palm 5 mm above the top or as low as the open fingertips allow over the
@@ -151,9 +169,7 @@ RIM_TIP_HEIGHT = 0.0103
 under the rim, 0.3 mm above the support (fingertip radius 0.010 m)."""
 
 
-def rim_grasp_pose(
-    grasp: str, centre: np.ndarray, approach_yaw: float, tip_radius: float
-) -> Pose:
+def rim_grasp_pose(grasp: str, centre: np.ndarray, approach_yaw: float, tip_radius: float) -> Pose:
     """Flange pose of a rim pinch (``precision`` or ``tripod``) on a flat round object (a plate,
     a saucer) lying with its base centre at ``centre``: the hand comes from outside along
     ``approach_yaw`` (the horizontal direction from the hand towards the centre), its tool axis
@@ -270,6 +286,7 @@ ALBERT = register_robot(
             # Halfway: 7.32 - 0.2.
             released_opening=7.12,
             tcp_site="pinch",
+            posture_force_limits=POSTURE_FORCE_LIMITS,
         ),
         arms=(ArmSpec("arm", ARM_JOINTS, "attachment_site", "hand"),),
         home=HOME,
@@ -294,7 +311,12 @@ ALBERT = register_robot(
         # (~8 kg m^2). Limits of an indoor platform of this class (approx.): 0.5 m/s, 1 rad/s,
         # 0.5 m/s^2; the base planner keeps paths drivable (no sideways motion).
         base=MobileBaseSpec(
-            kp=2e4, kv=3000.0, yaw_kp=5000.0, yaw_kv=400.0, max_speed=0.5, max_yaw_rate=1.0,
+            kp=2e4,
+            kv=3000.0,
+            yaw_kp=5000.0,
+            yaw_kv=400.0,
+            max_speed=0.5,
+            max_yaw_rate=1.0,
             max_accel=0.5,
         ),  # fmt: skip
     )

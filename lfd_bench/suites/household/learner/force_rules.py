@@ -61,7 +61,7 @@ pose, perception's and the localisation's errors, the overshoot), is made at
 :data:`CONTACT_SPEED_M_S`; the rest at the move's own speed."""
 CONTACT_SPEED_M_S = 0.015
 """TCP speed (m/s) into contact: the arm is stiff, so the force builds by tens of newtons per
-centimetre pressed; at 1.5 cm/s the guard's 10 ms debounce presses on by 0.15 mm (at 5 cm/s
+centimetre pressed; at 1.5 cm/s the filtered guard's ~10 ms lag presses on by 0.15 mm (at 5 cm/s
 a glass was pressed into the counter with 27-35 N, over 6 times its weight)."""
 PLACE_SPEED_M_S = 0.02
 """TCP speed (m/s) of the guarded put-down: slower than the approach, since the load lands with
@@ -80,13 +80,31 @@ APPROACH_OVERSHOOT_M = 0.01
 """How far past the mapped grasp pose a guarded approach may go if it feels nothing."""
 SETTLE_S = 0.4
 """Seconds the arm holds still before a guarded move (its servos' ringing dies out in ~0.2 s)."""
-APPROACH_DEBOUNCE_S = 0.03
-"""How long an approach's force condition must hold (the executor's default): the arm is stiff,
-so every millisecond pressing on costs newtons (30 ms pressed a glass into the counter with
-35 N)."""
-PLACE_DEBOUNCE_S = 0.03
-"""... and a put-down's: longer, so a knock of the load in the fingers does not end it early;
-the put-down is slow (:data:`PLACE_SPEED_M_S`), so 30 ms presses on by 0.6 mm."""
+GUARD_FILTER_S = 0.01
+"""Time constant (s) of the low-pass filter the guards read the wrist force through (a cut-off
+of 16 Hz, as a DLR/ATI-class F/T sensor's configurable filter, approx.). It replaces a 30 ms
+debounce on the raw reading, which a fingertip bouncing on the glass (contact pulses of a few
+milliseconds, each of tens of newtons) never satisfied: the guard pressed on until the grasp
+pose. Filtered, a 5 ms pulse of 10 N lifts the reading by about 4 N, over the thresholds; the
+arm's own acceleration (the ~1.2 kg hand at <= 0.2 m/s^2, < 0.3 N) stays under them."""
+APPROACH_DEBOUNCE_S = 0.004
+"""How long the *filtered* force must stay over an approach's threshold (two physics steps):
+the filter already rejects the shake of the set-point starting to move."""
+PLACE_DEBOUNCE_S = 0.004
+"""... and a put-down's."""
+APPROACH_YIELD_M_S_PER_N = 0.002
+"""§4's "force control is set to 0 in orthogonal direction to the approach vector", as an
+admittance: across the approach the hand gives way to the (filtered) wrist force at 2 mm/s per
+newton. The open Barrett fingers leave 8 cm for a 7 cm glass; with the perception's 5 mm and the
+base's tracking error a proximal link slid along the glass's side and wedged it against the
+palm (20 N sideways, unseen by a guard that reads only along the approach). At 2 mm/s per N the
+hand's give has a time constant of tens of milliseconds on a stiff contact, slower than the
+guard's 10 ms filter, so it does not chatter."""
+GRASP_YIELD_M_S_PER_N = 0.002
+"""§4's grasp rule, "set force control to 0 in all directions": while the fingers close the arm
+gives way to the wrist force (relative to its reading before the approach's contact) at this
+speed per newton, so the hand centres itself on the object instead of shoving it across the
+counter."""
 CHUNK_TURN_DEG = 20.0
 """Largest change of direction (deg) within one transfer chunk."""
 CHUNK_SPEED_RATIO = 2.0
@@ -161,7 +179,8 @@ class ArmMotion:
 
     def guarded(self, name: str, q_arm: np.ndarray, start: Pose, goal: Pose, push: np.ndarray,
                 threshold: float, speed: float = APPROACH_SPEED_M_S,
-                debounce: float = APPROACH_DEBOUNCE_S) -> GuardedSegment:  # fmt: skip
+                debounce: float = APPROACH_DEBOUNCE_S, yield_rate: float = 0.0
+                ) -> GuardedSegment:  # fmt: skip
         """A slow straight TCP move that stops when the force on the hand along ``push`` (world,
         unit) passes ``threshold`` newtons."""
         dist = float(np.linalg.norm(np.asarray(goal.pos) - np.asarray(start.pos)))
@@ -179,7 +198,8 @@ class ArmMotion:
         push = np.asarray(push, dtype=float)
         push = push / np.linalg.norm(push)
         return GuardedSegment(name, t, self.full(path), self.sensor, tuple(push.tolist()),
-                              threshold, debounce_s=debounce)  # fmt: skip
+                              threshold, debounce_s=debounce, filter_s=GUARD_FILTER_S,
+                              yield_m_s_per_n=yield_rate)  # fmt: skip
 
 
 def settle(motion: ArmMotion, q_arm: np.ndarray, name: str = "settle") -> ArmSegment:
@@ -204,13 +224,15 @@ def approach(motion: ArmMotion, q_arm: np.ndarray, pre: Pose, grasp: Pose) -> Gu
     on a push back along it of :data:`APPROACH_FORCE_N`."""
     a = approach_direction(pre, grasp)
     beyond = Pose(np.asarray(grasp.pos) + a * APPROACH_OVERSHOOT_M, grasp.quat)
-    return motion.guarded("approach", q_arm, pre, beyond, -a, APPROACH_FORCE_N)
+    return motion.guarded("approach", q_arm, pre, beyond, -a, APPROACH_FORCE_N,
+                          yield_rate=APPROACH_YIELD_M_S_PER_N)  # fmt: skip
 
 
 def grasp(posture: str, arm: int = 0) -> HandSegment:
     """Grasp rule: the arm held (no force on it), the fingers closed into the mapped posture by
     their force-limited servos."""
-    return HandSegment(f"grasp ({posture})", posture, GRASP_S, arm=arm)
+    return HandSegment(f"grasp ({posture})", posture, GRASP_S, arm=arm,
+                       yield_m_s_per_n=GRASP_YIELD_M_S_PER_N)  # fmt: skip
 
 
 def release(arm: int = 0) -> HandSegment:
