@@ -408,3 +408,41 @@ def test_an_object_the_demonstration_left_where_it_stood_is_left_out() -> None:
     skipped: list[str] = []
     out = actions_from(NS(pre=None, actions=[act]), get_task("household/lay-table-v1"), skipped)
     assert out == [] and skipped == ["plate: not moved by the demonstration (0.3 cm)"]
+
+
+@pytest.mark.xfail(strict=True, reason="open: this trial's glass still takes 8.6 weights")
+def test_the_glass_is_grasped_and_put_down_unbroken(glass_trial):
+    """The prismatic wrap (F1 and F2 at half torque against F3, the arm yielding while the
+    fingers close) and the filtered guards keep every contact force on the glass from anything
+    but the fingers under lay-table's "unbroken" limit of 6 weights (before: 16-17 N, 7-8)."""
+    from lfd_bench.suites.household.predicates import impact_g
+
+    scene, _, _ = glass_trial
+    assert impact_g(scene, "glass") < 6.0
+
+
+def test_a_posture_sets_its_own_finger_torques_and_others_restore_the_hands():
+    from lfd_bench.sim.scene import scene_for
+    from lfd_bench.suites.household.robot import FINGER_TORQUE, PAIRED_FINGER_TORQUE
+
+    scene = scene_for("household/lay-table-v1")
+    acts = scene.hand_acts[0]
+    scene.set_hand(0, "prismatic")
+    limits = scene.model.actuator_forcerange[acts, 1]
+    assert np.allclose(limits[1:], (PAIRED_FINGER_TORQUE, PAIRED_FINGER_TORQUE, FINGER_TORQUE))
+    scene.set_hand(0, "circular")
+    assert np.allclose(scene.model.actuator_forcerange[acts, 1][1:], FINGER_TORQUE)
+    scene.set_hand(0, "open")
+
+
+def test_guards_read_a_filtered_force_and_yield_across_the_approach(motion):
+    m, q = motion
+    m.planner.set_reference(m.planner.model.qpos0.copy())  # a trial may have moved the base
+    down = mat_to_quat(np.array([[1.0, 0, 0], [0, -1, 0], [0, 0, -1]]))
+    grasp = Pose(np.array([0.6, 0.0, 0.95]), down)
+    pre = Pose(grasp.pos + (0.0, 0.0, 0.08), down)
+    seg = rules.approach(m, m.planner.solve(pre, q), pre, grasp)
+    assert seg.filter_s == rules.GUARD_FILTER_S > 0
+    assert seg.yield_m_s_per_n == rules.APPROACH_YIELD_M_S_PER_N > 0
+    assert rules.grasp("prismatic").yield_m_s_per_n > 0
+    assert rules.release().yield_m_s_per_n == 0.0

@@ -87,11 +87,13 @@ debounce on the raw reading, which a fingertip bouncing on the glass (contact pu
 milliseconds, each of tens of newtons) never satisfied: the guard pressed on until the grasp
 pose. Filtered, a 5 ms pulse of 10 N lifts the reading by about 4 N, over the thresholds; the
 arm's own acceleration (the ~1.2 kg hand at <= 0.2 m/s^2, < 0.3 N) stays under them."""
-APPROACH_DEBOUNCE_S = 0.004
-"""How long the *filtered* force must stay over an approach's threshold (two physics steps):
-the filter already rejects the shake of the set-point starting to move."""
+APPROACH_DEBOUNCE_S = 0.02
+"""How long the *filtered* force must stay over an approach's threshold. At 4 ms (two physics
+steps) the approach stopped on a fingertip grazing the glass, short of the grasp pose, and the
+wrap closed beside it (the glass was not grasped: tests/test_household_execution.py's seed-7
+trial); 20 ms on the filtered force waits for the palm's contact."""
 PLACE_DEBOUNCE_S = 0.004
-"""... and a put-down's."""
+"""... and a put-down's (two physics steps: the load landing is the only contact expected)."""
 APPROACH_YIELD_M_S_PER_N = 0.002
 """§4's "force control is set to 0 in orthogonal direction to the approach vector", as an
 admittance: across the approach the hand gives way to the (filtered) wrist force at 2 mm/s per
