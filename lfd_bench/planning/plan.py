@@ -45,6 +45,11 @@ class HandSegment:
     newton in every direction: a zero-force (admittance) hold, so closing fingers centre the
     hand on what they close on instead of shoving it (0: the arm holds stiffly)."""
     yield_sensor: str = "wrist_force"
+    speed_rad_s: float = 0.0
+    """Rate (rad/s, or m/s for a prismatic drive) at which the hand's set-points travel to the
+    posture during the segment, as a hand controller's velocity-limited move (0: at once, the
+    servos as fast as their limits let them); at the segment's end the posture's set-points
+    hold."""
 
 
 @dataclass(frozen=True)

@@ -149,7 +149,13 @@ class Executor:
 
     def _hand(self, segment: HandSegment, trace: Trace) -> np.ndarray:
         s = self.scene
+        acts = s.hand_acts[segment.arm]
+        begin = s.data.ctrl[acts].copy()
         s.set_hand(segment.arm, segment.posture)
+        goal = s.data.ctrl[acts].copy()
+        # A speed-limited close: the set-points travel towards the posture at this rate, so a
+        # finger meets the object at that speed and its grip builds as the set-point passes it.
+        travel = segment.speed_rad_s * self.dt if segment.speed_rad_s > 0 else np.inf
         rate = segment.yield_m_s_per_n
         start = None
         if rate > 0:  # the reference: before the contact the last guarded move ended on
@@ -157,11 +163,16 @@ class Executor:
             if start is None:
                 start = self._force_world(segment.yield_sensor)
         hold = np.array(self._hold, dtype=float)
+        ctrl = begin
         for _ in range(self._steps(segment)):
+            if np.isfinite(travel):
+                ctrl = ctrl + np.clip(goal - ctrl, -travel, travel)
+                s.data.ctrl[acts] = ctrl
             self._step(trace, hold)
             if start is not None:  # zero-force hold: the arm follows the force on the hand
                 hold = hold + self._yield((self._force_world(segment.yield_sensor) - start)
                                           * rate * self.dt)  # fmt: skip
+        s.data.ctrl[acts] = goal  # the posture's own set-points from now on
         if start is not None:
             self._hold = hold
             self._stopped = hold  # the next joint segment starts where the arm gave way to

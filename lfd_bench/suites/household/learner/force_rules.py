@@ -107,6 +107,15 @@ GRASP_YIELD_M_S_PER_N = 0.002
 gives way to the wrist force (relative to its reading before the approach's contact) at this
 speed per newton, so the hand centres itself on the object instead of shoving it across the
 counter."""
+CLOSE_SPEED_RAD_S = 0.5
+"""Proximal set-point speed (rad/s) of a grasp's close. Commanded at once, a finger's servo
+saturates and the finger swings in at about 2 rad/s (its damping's limit) with the reflected
+inertia of its drive (armature 0.005 kg m^2: some 3 kg at a contact 4 cm out) and strikes the
+glass (contacts of 30-45 N rattling between F1 and F3, the counter loaded with 14-17 weights).
+At 0.5 rad/s a finger meets the object at a quarter of that speed and its grip builds over
+0.2 s as the set-point passes the contact by the servo's 0.1 rad saturation (the BH8's
+controller closes at a set velocity and stops the finger when it stalls, Barrett's manual,
+approx.). A 7 cm glass is met within 0.15 rad, inside :data:`GRASP_S`."""
 CHUNK_TURN_DEG = 20.0
 """Largest change of direction (deg) within one transfer chunk."""
 CHUNK_SPEED_RATIO = 2.0
@@ -234,7 +243,8 @@ def grasp(posture: str, arm: int = 0) -> HandSegment:
     """Grasp rule: the arm held (no force on it), the fingers closed into the mapped posture by
     their force-limited servos."""
     return HandSegment(f"grasp ({posture})", posture, GRASP_S, arm=arm,
-                       yield_m_s_per_n=GRASP_YIELD_M_S_PER_N)  # fmt: skip
+                       yield_m_s_per_n=GRASP_YIELD_M_S_PER_N,
+                       speed_rad_s=CLOSE_SPEED_RAD_S)  # fmt: skip
 
 
 def release(arm: int = 0) -> HandSegment:
