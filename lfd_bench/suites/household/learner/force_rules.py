@@ -190,13 +190,14 @@ class ArmMotion:
 
     def guarded(self, name: str, q_arm: np.ndarray, start: Pose, goal: Pose, push: np.ndarray,
                 threshold: float, speed: float = APPROACH_SPEED_M_S,
-                debounce: float = APPROACH_DEBOUNCE_S, yield_rate: float = 0.0
-                ) -> GuardedSegment:  # fmt: skip
+                debounce: float = APPROACH_DEBOUNCE_S, yield_rate: float = 0.0,
+                zone: float = CONTACT_ZONE_M) -> GuardedSegment:  # fmt: skip
         """A slow straight TCP move that stops when the force on the hand along ``push`` (world,
-        unit) passes ``threshold`` newtons."""
+        unit) passes ``threshold`` newtons; its last ``zone`` metres at
+        :data:`CONTACT_SPEED_M_S`."""
         dist = float(np.linalg.norm(np.asarray(goal.pos) - np.asarray(start.pos)))
-        if dist > CONTACT_ZONE_M + 0.01:  # at speed to the contact zone, then slowly into it
-            u = 1.0 - CONTACT_ZONE_M / dist
+        if dist > zone + 0.01:  # at speed to the contact zone, then slowly into it
+            u = 1.0 - zone / dist
             mid = Pose(np.asarray(start.pos) + u * (np.asarray(goal.pos) - start.pos), goal.quat)
             far = self.planner.straight_line(start, mid, q_arm, spacing=0.005)
             near = self.planner.straight_line(mid, goal, far[-1], spacing=0.005)
@@ -230,13 +231,20 @@ def approach_direction(pre: Pose, grasp: Pose) -> np.ndarray:
     return d / n
 
 
-def approach(motion: ArmMotion, q_arm: np.ndarray, pre: Pose, grasp: Pose) -> GuardedSegment:
+def approach(motion: ArmMotion, q_arm: np.ndarray, pre: Pose, grasp: Pose,
+             straddle: float = 0.0) -> GuardedSegment:  # fmt: skip
     """Approach rule: along the approach direction to (a little past) the grasp pose, stopping
-    on a push back along it of :data:`APPROACH_FORCE_N`."""
+    on a push back along it of :data:`APPROACH_FORCE_N`. ``straddle``: how far (m) the open
+    fingers reach past the object along the approach at the grasp (a wrap from the side: the
+    TCP ends beyond the object's axis); the slow contact zone grows by it, since the fingertips
+    pass beside the object all that way. At 5 cm/s there, F1's tip struck a glass seen 13 mm
+    off with 12.7 N (6.7 weights on the counter; seed 202, trial 0), a pulse the guard along the
+    approach never stopped on."""
     a = approach_direction(pre, grasp)
     beyond = Pose(np.asarray(grasp.pos) + a * APPROACH_OVERSHOOT_M, grasp.quat)
     return motion.guarded("approach", q_arm, pre, beyond, -a, APPROACH_FORCE_N,
-                          yield_rate=APPROACH_YIELD_M_S_PER_N)  # fmt: skip
+                          yield_rate=APPROACH_YIELD_M_S_PER_N,
+                          zone=CONTACT_ZONE_M + max(0.0, straddle))  # fmt: skip
 
 
 def grasp(posture: str, arm: int = 0) -> HandSegment:

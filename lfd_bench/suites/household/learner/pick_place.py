@@ -137,7 +137,8 @@ def pick(tp: TrialPlanner, action: PickPlace, obj: Pose, yaw_symmetry: int = 1) 
     tp.joint_move("to pre-grasp", q_pre)
     motion = tp.motion()
     tp._add(rules.settle(motion, tp.q_arm))
-    tp._add(rules.approach(motion, tp.q_arm, pre, grasp))
+    straddle = pre_grasp_distance(rel, approach) - PRE_GRASP_M
+    tp._add(rules.approach(motion, tp.q_arm, pre, grasp, straddle))
     # The approach may have stopped short: the executor shifts the next segment to start where
     # the arm really is.
     tp.hand(rules.grasp(action.posture))
