@@ -410,11 +410,11 @@ def test_an_object_the_demonstration_left_where_it_stood_is_left_out() -> None:
     assert out == [] and skipped == ["plate: not moved by the demonstration (0.3 cm)"]
 
 
-@pytest.mark.xfail(strict=True, reason="open: this trial's glass still takes 6.3 weights")
 def test_the_glass_is_grasped_and_put_down_unbroken(glass_trial):
-    """The prismatic wrap (F1 and F2 at half torque against F3, the arm yielding while the
-    fingers close) and the filtered guards keep every contact force on the glass from anything
-    but the fingers under lay-table's "unbroken" limit of 6 weights (before: 16-17 N, 7-8)."""
+    """The prismatic wrap (F1 and F2 at half torque against F3, closed at a limited speed) and
+    the filtered guards keep every contact force on the glass from anything but the fingers
+    under lay-table's "unbroken" limit of 6 weights (4.6 here; 8.6 with the fingers closing at
+    full speed)."""
     from lfd_bench.suites.household.predicates import impact_g
 
     scene, _, _ = glass_trial
@@ -444,6 +444,5 @@ def test_guards_read_a_filtered_force_and_yield_across_the_approach(motion):
     seg = rules.approach(m, m.planner.solve(pre, q), pre, grasp)
     assert seg.filter_s == rules.GUARD_FILTER_S > 0
     assert seg.yield_m_s_per_n == rules.APPROACH_YIELD_M_S_PER_N > 0
-    assert rules.grasp("prismatic").yield_m_s_per_n > 0
     assert rules.grasp("prismatic").speed_rad_s == rules.CLOSE_SPEED_RAD_S > 0
-    assert rules.release().yield_m_s_per_n == 0.0
+    assert rules.release().speed_rad_s == 0.0

@@ -38,13 +38,6 @@ class HandSegment:
     duration: float
     arm: int = 0
     """Which arm's hand (index in the robot's ``arms``)."""
-    yield_m_s_per_n: float = 0.0
-    """While the hand moves, the arm gives way to the force on the hand (the force sensor of
-    :attr:`yield_sensor`, relative to its reading before the contact: at the start of the guarded
-    move this segment follows, else at this segment's start) at this speed per
-    newton in every direction: a zero-force (admittance) hold, so closing fingers centre the
-    hand on what they close on instead of shoving it (0: the arm holds stiffly)."""
-    yield_sensor: str = "wrist_force"
     speed_rad_s: float = 0.0
     """Rate (rad/s, or m/s for a prismatic drive) at which the hand's set-points travel to the
     posture during the segment, as a hand controller's velocity-limited move (0: at once, the

@@ -156,12 +156,6 @@ class Executor:
         # A speed-limited close: the set-points travel towards the posture at this rate, so a
         # finger meets the object at that speed and its grip builds as the set-point passes it.
         travel = segment.speed_rad_s * self.dt if segment.speed_rad_s > 0 else np.inf
-        rate = segment.yield_m_s_per_n
-        start = None
-        if rate > 0:  # the reference: before the contact the last guarded move ended on
-            start = self._free_force.get(segment.yield_sensor)
-            if start is None:
-                start = self._force_world(segment.yield_sensor)
         hold = np.array(self._hold, dtype=float)
         ctrl = begin
         for _ in range(self._steps(segment)):
@@ -169,14 +163,7 @@ class Executor:
                 ctrl = ctrl + np.clip(goal - ctrl, -travel, travel)
                 s.data.ctrl[acts] = ctrl
             self._step(trace, hold)
-            if start is not None:  # zero-force hold: the arm follows the force on the hand
-                hold = hold + self._yield((self._force_world(segment.yield_sensor) - start)
-                                          * rate * self.dt)  # fmt: skip
         s.data.ctrl[acts] = goal  # the posture's own set-points from now on
-        if start is not None:
-            self._hold = hold
-            self._stopped = hold  # the next joint segment starts where the arm gave way to
-        self._free_force = {}
         if segment.posture != "open":  # a close (or a pre-shape): log what the hand now holds
             s.record_grasp(segment.arm)
         return self._hold
@@ -186,7 +173,6 @@ class Executor:
         direction = np.asarray(segment.direction, dtype=float)
         direction = direction / np.linalg.norm(direction)
         start = self._force_world(segment.sensor)
-        self._free_force = {segment.sensor: start}
         needed = max(1, int(round(segment.debounce_s / self.dt)))
         gain = 1.0 - np.exp(-self.dt / segment.filter_s) if segment.filter_s > 0 else 1.0
         held = 0
@@ -243,9 +229,6 @@ class Executor:
         trace = Trace()
         start = float(s.data.time)
         self._hold = s.data.ctrl[s.arm_act].copy()
-        self._free_force: dict[str, np.ndarray] = {}
-        """The force reading a guarded move started from (before its contact), for the hand
-        segment right after it to yield relative to."""
         self._stopped: np.ndarray | None = None
         """Joints where the last guarded move stopped, until the next joint segment starts."""
         if self._integral is not None:
@@ -265,8 +248,6 @@ class Executor:
                     f"the executor follows {', '.join(t.__name__ for t in self._dispatch)}"
                 )
             self._hold = follow(self, segment, trace)
-            if not isinstance(segment, GuardedSegment | HandSegment):
-                self._free_force = {}
         trace.execution_s = float(s.data.time) - start
         for _ in range(int(round(SETTLE_S / self.dt))):  # at the last set-point, no feed-forward
             self._step(trace, self._hold)

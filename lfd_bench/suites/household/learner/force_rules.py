@@ -5,20 +5,22 @@ constraints depending on the execution context":
 
 * **Approach**: "The main approach direction vector is determined. Force control is set to 0 in
   orthogonal direction to the approach vector. Along the grasp direction a maximum force threshold
-  is been selected." Here: a straight, slow Cartesian move along the approach direction that is a
-  :class:`~lfd_bench.planning.plan.GuardedSegment` on the wrist force sensor: it stops when the
-  hand is pushed back along the approach by more than :data:`APPROACH_FORCE_N`. *Zero force across
-  the approach is not modelled*: the executor has position servos only (no force or impedance
-  mode), so the hand is as stiff sideways as the arm's servo gains make it, and the guard reads
-  only the force's component along the approach. The move is slow (:data:`APPROACH_SPEED_M_S`)
-  so that a touch stops it before it shoves; the sideways give is the servos' finite stiffness,
-  nothing more.
+  is been selected." Here: a straight Cartesian move along the approach direction that is a
+  :class:`~lfd_bench.planning.plan.GuardedSegment` on the wrist force sensor, read through a
+  low-pass filter (:data:`GUARD_FILTER_S`): it stops when the hand is pushed back along the
+  approach by more than :data:`APPROACH_FORCE_N`. Across the approach the arm gives way to the
+  filtered force (an admittance, :data:`APPROACH_YIELD_M_S_PER_N`): the executor has position
+  servos only, so "force control set to 0" is a set-point that yields. The move is slow
+  (:data:`CONTACT_SPEED_M_S`) wherever a part of the hand may meet the object.
 * **Grasp**: "Set force control to 0 in all directions", then "force controlled grasping by closing
-  the fingers". Here: a :class:`~lfd_bench.planning.plan.HandSegment` (the arm holds still at its
-  set-point) commanding the mapped posture; the Barrett-like hand's finger servos are force-limited
-  (their MJCF ``forcerange``), so the fingers close until the object stops them and then push with
-  at most that force: force-limited closing, not a touch-guarded one (the executor has no guard on
-  a hand segment).
+  the fingers". Here: a :class:`~lfd_bench.planning.plan.HandSegment` (the arm holds still at
+  its set-point) commanding the mapped posture at a limited set-point speed
+  (:data:`CLOSE_SPEED_RAD_S`), so the fingers meet the object slowly; the Barrett-like hand's
+  finger servos are force-limited (their MJCF ``forcerange``, F1 and F2 at half in a prismatic
+  wrap, robot.py), so each finger then pushes with at most that torque. The arm does not yield
+  while the fingers close: an admittance on the wrist force there (2-5 mm/s per N) loaded the
+  counter more, not less (seed 7's top grasp of the glass: 3.3 weights stiff, 6.3 and 10.5
+  yielding).
 * **Retract**: "The main approach direction vector is determined" again: straight back along the
   approach (and up for a grasp from the side), plain position control.
 * **Transfer**: "Segments of basic movements are chunked into complex robot moves depending on
@@ -102,11 +104,6 @@ base's tracking error a proximal link slid along the glass's side and wedged it 
 palm (20 N sideways, unseen by a guard that reads only along the approach). At 2 mm/s per N the
 hand's give has a time constant of tens of milliseconds on a stiff contact, slower than the
 guard's 10 ms filter, so it does not chatter."""
-GRASP_YIELD_M_S_PER_N = 0.002
-"""§4's grasp rule, "set force control to 0 in all directions": while the fingers close the arm
-gives way to the wrist force (relative to its reading before the approach's contact) at this
-speed per newton, so the hand centres itself on the object instead of shoving it across the
-counter."""
 CLOSE_SPEED_RAD_S = 0.5
 """Proximal set-point speed (rad/s) of a grasp's close. Commanded at once, a finger's servo
 saturates and the finger swings in at about 2 rad/s (its damping's limit) with the reflected
@@ -251,7 +248,6 @@ def grasp(posture: str, arm: int = 0) -> HandSegment:
     """Grasp rule: the arm held (no force on it), the fingers closed into the mapped posture by
     their force-limited servos."""
     return HandSegment(f"grasp ({posture})", posture, GRASP_S, arm=arm,
-                       yield_m_s_per_n=GRASP_YIELD_M_S_PER_N,
                        speed_rad_s=CLOSE_SPEED_RAD_S)  # fmt: skip
 
 
