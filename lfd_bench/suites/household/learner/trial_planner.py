@@ -107,6 +107,9 @@ class TrialPlanner:
         self.arm_qadr = _arm_qadr(self.model, self.robot)
         self.base_qadr = _base_qadr(self.model, self.robot)
         self.platform = platform_radius(self.model, self.root, self.arm_qadr)
+        table = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, "table")
+        self._table_body: int | None = table if table >= 0 else None
+        """The movable table's body (the collision checkers are moved to the believed pose)."""
         self.carrying: str | None = None
         self.estimates = dict(estimates or {})
         self._localise(self.estimates)
@@ -249,14 +252,29 @@ class TrialPlanner:
     def _robot_checker(self) -> CollisionChecker:
         ignore = () if self.carrying is None else (self.carrying,)
         qadr = tuple(int(a) for a in (*self.base_qadr, *self.arm_qadr))
-        checker = _checker(self.model, qadr, ROBOT_CLEARANCE_M, ignore)
+        checker = self._furnished(_checker(self.model, qadr, ROBOT_CLEARANCE_M, ignore))
         checker.set_reference(self.qpos)
+        return checker
+
+    def _furnished(self, checker: CollisionChecker) -> CollisionChecker:
+        """A cached collision checker with the table where the robot believes it stands. A
+        checker copies the model it is built from, so it kept the table of the process's first
+        trial (the table is a fixture moved in the model, not in qpos): a later trial's drive
+        was refused for touching a table that stood elsewhere (seed 202, trial 3: "the robot
+        would touch table-albert/base_link"), and a drive past the real one was not checked."""
+        m = checker.model
+        if self._table_body is not None:
+            x, y, yaw = (float(v) for v in self.room.table)
+            m.body_pos[self._table_body] = (x, y, m.body_pos[self._table_body][2])
+            m.body_quat[self._table_body] = yaw_quat(yaw)
         return checker
 
     def _arm_free(self, base: np.ndarray, q_arm: np.ndarray, ignore: str | None = None) -> bool:
         qpos = self.qpos.copy()
         qpos[self.base_qadr] = base
-        checker = _checker(self.model, tuple(int(a) for a in self.arm_qadr), ARM_CLEARANCE_M)
+        checker = self._furnished(
+            _checker(self.model, tuple(int(a) for a in self.arm_qadr), ARM_CLEARANCE_M)
+        )
         checker.set_reference(qpos)
         return checker.is_free(q_arm)
 
@@ -308,7 +326,9 @@ class TrialPlanner:
         if check:
             qpos = self.qpos.copy()
             qpos[self.base_qadr] = self.belief
-            checker = _checker(self.model, tuple(int(a) for a in self.arm_qadr), ARM_CLEARANCE_M)
+            checker = self._furnished(
+                _checker(self.model, tuple(int(a) for a in self.arm_qadr), ARM_CLEARANCE_M)
+            )
             checker.set_reference(qpos)
             if not checker.is_free(start):  # the hand leaving what it just let go of
                 self.info["unchecked_moves"] = self.info.get("unchecked_moves", 0.0) + 1.0
