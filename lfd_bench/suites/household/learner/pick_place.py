@@ -20,6 +20,12 @@ open Barrett fingers reach about 5 cm past the TCP, a cup's wall is 4 cm from it
 localisation and tracking errors take another 1-2 cm."""
 LIFT_BACK_M = 0.04
 """Retract after grasping: back along the approach by this much ..."""
+LIFT_CLEAR_M = 0.02
+"""The lift starts straight up by this much, slowly (:data:`LIFT_SPEED_M_S`): a side wrap's
+back-off dragged the glass along the counter while it still stood on it (seed 202, trials 3
+and 4 run in one process: 4.7 and 7.1 weights on the counter, 3.8 and 6.3 lifting straight
+up first)."""
+LIFT_SPEED_M_S = 0.03
 LIFT_UP_M = 0.08
 """... and up by this much (the object leaves its support)."""
 ABOVE_PLACE_M = 0.05
@@ -143,7 +149,9 @@ def pick(tp: TrialPlanner, action: PickPlace, obj: Pose, yaw_symmetry: int = 1) 
     # the arm really is.
     tp.hand(rules.grasp(action.posture))
     tp.carrying = action.object
-    tp._add(motion.line("lift", tp.q_arm, grasp, lift))
+    up = Pose(np.asarray(grasp.pos) + (0.0, 0.0, LIFT_CLEAR_M), grasp.quat)
+    tp._add(motion.line("lift", tp.q_arm, grasp, up, LIFT_SPEED_M_S))
+    tp._add(motion.line("lift back", tp.q_arm, up, lift))
     tp.joint_move("carry", tp.carry_pose(lift), check=False)
     return rel
 
