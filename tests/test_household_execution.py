@@ -446,3 +446,35 @@ def test_guards_read_a_filtered_force_and_yield_across_the_approach(motion):
     assert seg.yield_m_s_per_n == rules.APPROACH_YIELD_M_S_PER_N > 0
     assert rules.grasp("prismatic").speed_rad_s == rules.CLOSE_SPEED_RAD_S > 0
     assert rules.release().speed_rad_s == 0.0
+
+
+def test_a_mapped_grasp_far_from_its_object_is_left_out() -> None:
+    """A mapped grasp with the TCP metres from the object was not a grasp of it (unpack seed
+    8128: a jar's, 1.9 m off, put its put-down outside the room): reported, not planned."""
+    from types import SimpleNamespace as NS
+
+    from lfd_bench.suites.household.learner.learner import actions_from
+    from lfd_bench.tasks import get_task
+
+    before = np.array([0.15, 1.70, 0.90, 1.0, 0.0, 0.0, 0.0])
+    far = np.array([-0.46, 1.83, -0.16, 1.0, 0, 0, 0])
+    act = NS(obj="jar", mapped=NS(hand_pose_object=far, power=False),
+             pose_before=before, pose_after=before + [0.5, 0.0, 0, 0, 0, 0, 0],
+             interval=NS(t_grasp=2.7), support_before="counter",
+             support_after="shelf")  # fmt: skip
+    skipped: list[str] = []
+    out = actions_from(NS(pre=None, actions=[act]), get_task("household/unpack-groceries-v1"),
+                       skipped)  # fmt: skip
+    assert out == [] and len(skipped) == 1 and "1.89 m from it" in skipped[0]
+
+
+def test_the_base_never_stands_outside_the_rooms_walls() -> None:
+    from lfd_bench.suites.household.learner.mobile import FreeSpace
+    from lfd_bench.suites.household.learner.room_map import room_map
+
+    room = room_map()
+    inside = FreeSpace(room.obstacles, 0.3, inside=room.floor)
+    beyond = np.array([[3.35, 0.23], [0.0, -2.6]])  # east of the cupboard's wall, south of all
+    assert not inside.free(beyond).any()
+    assert FreeSpace(room.obstacles, 0.3).free(beyond).all(), "thin walls alone let it out"
+    assert inside.free(np.array([[0.0, 0.0]])).all()

@@ -90,6 +90,11 @@ def demo_approach(pre: Any, a: Any, tcp: Pose, obj: Pose) -> np.ndarray:
     return tcp.rotation[:, 2]
 
 
+MAX_GRASP_OFFSET_M = 0.3
+"""A mapped grasp whose TCP is farther than this from the object's origin was not a grasp of
+that object (the robot hand's pinch point is 0.1 m out from the palm, the suite's largest item
+20 cm tall): unpack-groceries seed 8128's jar was mapped with the TCP 1.9 m from it, and its
+put-down pose, carried over by that offset, lay outside the room ("no collision-free drive")."""
 CENTRE_VERTICAL_COS = 0.7
 """An approach whose direction is within 45 deg of the vertical comes from above (then the whole
 horizontal offset of a power grasp is taken out, not only the sideways one)."""
@@ -148,6 +153,10 @@ def actions_from(analysis: Any, task: TaskSpec, skipped: list[str] | None = None
                 continue
         hand = Pose.from_array(np.asarray(a.mapped.hand_pose_object, dtype=float))
         tcp = hand @ tcp_in_palm(task.robot) if a.mapped.power else hand
+        if float(np.linalg.norm(tcp.pos)) > MAX_GRASP_OFFSET_M:
+            skipped.append(f"{a.obj}: its mapped grasp is {np.linalg.norm(tcp.pos):.2f} m from it "
+                           "(the hand was not on it)")  # fmt: skip
+            continue
         frame = _support_frame(a.support_after, table, placed)
         if frame is None:  # put down on nothing the room knows: no goal to carry it to
             skipped.append(f"{a.obj}: put on {a.support_after!r}, no furniture nor object placed")

@@ -85,13 +85,20 @@ class FreeSpace:
     obstacles: tuple[MapRect, ...]
     radius: float
     clearance: float = CLEARANCE_M
+    inside: MapRect | None = None
+    """The room's floor (inside its walls), if known: a point outside it is never free. Thin
+    walls alone leave the floor beyond them "clear", and a base pose chosen out there (a
+    shelf's place pose behind the cupboard's wall) had no drive to it."""
 
     def clearance_at(self, points: np.ndarray) -> np.ndarray:
-        """Gap (N,) between the footprint at each point and the nearest obstacle."""
+        """Gap (N,) between the footprint at each point and the nearest obstacle (negative
+        outside :attr:`inside`)."""
         points = np.asarray(points, dtype=float).reshape(-1, 2)
-        if not self.obstacles:
-            return np.full(len(points), np.inf)
-        d = np.min([rect_distance(r, points) for r in self.obstacles], axis=0)
+        d = np.full(len(points), np.inf)
+        if self.obstacles:
+            d = np.min([rect_distance(r, points) for r in self.obstacles], axis=0)
+        if self.inside is not None:
+            d = np.where(rect_distance(self.inside, points) > 0, -np.inf, d)
         return d - self.radius
 
     def free(self, points: np.ndarray) -> np.ndarray:

@@ -51,6 +51,8 @@ class RoomMap:
     """(x, y, yaw) of the table as the robot believes it now stands."""
     obstacles: tuple[MapRect, ...]
     supports: dict[str, Support]
+    floor: MapRect | None = None
+    """The floor inside the walls (where the base can stand at all)."""
 
     def support_under(self, xy: np.ndarray) -> Support:
         """The support whose footprint holds ``xy`` (nearest if none does)."""
@@ -106,7 +108,19 @@ def room_map(table: Sequence[float] | None = None) -> RoomMap:
         table=where,
         obstacles=tuple(_rect(b) for b in room.obstacles(table_pose)),
         supports=supports,
+        floor=_floor(room.WALLS),
     )
+
+
+def _floor(walls: Sequence[Any]) -> MapRect:
+    """The floor inside axis-aligned walls round the origin: between their inner faces."""
+    x_walls = [b for b in walls if b.half[1] > b.half[0]]  # running along y: east and west
+    y_walls = [b for b in walls if b.half[0] > b.half[1]]
+    x0 = max(b.center[0] + b.half[0] for b in x_walls if b.center[0] < 0.0)
+    x1 = min(b.center[0] - b.half[0] for b in x_walls if b.center[0] > 0.0)
+    y0 = max(b.center[1] + b.half[1] for b in y_walls if b.center[1] < 0.0)
+    y1 = min(b.center[1] - b.half[1] for b in y_walls if b.center[1] > 0.0)
+    return MapRect(0.5 * (x0 + x1), 0.5 * (y0 + y1), 0.5 * (x1 - x0), 0.5 * (y1 - y0))
 
 
 def replace_half(box: Any, half: float) -> Any:

@@ -309,7 +309,7 @@ class TrialPlanner:
         return np.array([shoulder[0] + 0.5 * (length + folded), shoulder[1]])
 
     def space(self, radius: float) -> FreeSpace:
-        return FreeSpace(self.room.obstacles, radius)
+        return FreeSpace(self.room.obstacles, radius, inside=self.room.floor)
 
     # -- motions -----------------------------------------------------------------------------
 
