@@ -478,3 +478,35 @@ def test_the_base_never_stands_outside_the_rooms_walls() -> None:
     assert not inside.free(beyond).any()
     assert FreeSpace(room.obstacles, 0.3).free(beyond).all(), "thin walls alone let it out"
     assert inside.free(np.array([[0.0, 0.0]])).all()
+
+
+def test_a_processes_first_reach_plans_as_every_later_one():
+    """The IK seeds are computed once per process and set the arm planner's reference on the
+    way: computed inside the first reach test, after its base was set, they made that first
+    test solve for a base elsewhere (a worker's first trial planned differently)."""
+    from collections import Counter
+
+    from lfd_bench.harness.trial import perceived_qpos, prepare
+    from lfd_bench.learners.base import PlanningContext
+    from lfd_bench.perception.localize import get_perception
+    from lfd_bench.sim.scene import scene_for
+    from lfd_bench.suites.household.learner.arm_model import ik_seeds
+    from lfd_bench.suites.household.learner.learner import TrialPlanner
+    from lfd_bench.tasks import get_task
+
+    task = get_task("household/lay-table-v1")
+    scene = scene_for(task.id)
+    prepare(scene, 11)
+    est = get_perception("oracle", 0.0, 0.0).localize(scene, np.random.default_rng(11))
+    ctx = PlanningContext(task, scene.arm_q(), scene.model.opt.timestep, model=scene.model,
+                          qpos=perceived_qpos(scene, est))  # fmt: skip
+    tp = TrialPlanner(ctx, np.random.default_rng(11), est)
+    down = mat_to_quat(np.array([[1.0, 0, 0], [0, -1, 0], [0, 0, -1]]))
+    poses = [Pose(np.array([0.36, 1.5, 1.08]), down), Pose(np.array([0.36, 1.5, 1.0]), down)]
+    base, _ = tp.base_for(tp.room.supports["counter"], poses, tp.tuck)
+    tp._why = Counter()
+    ik_seeds.cache_clear()
+    first = tp.reach(base, poses, tp.tuck)
+    later = tp.reach(base, poses, tp.tuck)
+    assert first is not None and later is not None, dict(tp._why)
+    assert np.allclose(first, later)

@@ -198,12 +198,17 @@ class TrialPlanner:
         if not self.robot_free(base, self.q_arm):
             self._why["parked robot collides"] += 1
             return None
+        # The seeds first: computed once per process, they set the arm planner's reference to
+        # the base at the origin, and computed after the reference below they made the first
+        # reach of a process solve for a base standing elsewhere (it failed, and a worker's
+        # first trial planned differently from the same trial run later: seed 202, trial 4).
+        seeds = ik_seeds(self.robot.name)
         self._reference(base)
         qs = []
         q = np.asarray(q_init, dtype=float)
         for k, pose in enumerate(poses):
             if k == 0:  # from afar: the seed (and the arm's typical postures) that gets closest
-                q = self._best_seed(pose, (q, *ik_seeds(self.robot.name)))
+                q = self._best_seed(pose, (q, *seeds))
             try:
                 q = self.planner.solve(pose, q)
             except PlanningError:
