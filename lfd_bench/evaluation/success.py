@@ -22,7 +22,6 @@ Outcome = tuple[bool, str | None, dict[str, float]]
 Predicate = Callable[..., Outcome]
 _PREDICATES: dict[str, Predicate] = {}
 
-
 def predicate(fn: Predicate) -> Predicate:
     """Register a predicate under its function name; refuses a second one of the same name."""
     if fn.__name__ in _PREDICATES and _PREDICATES[fn.__name__] is not fn:

@@ -44,7 +44,6 @@ _MIN_CELL_PX = 1.3
 _MAX_REFINE_SHIFT_PX = 2.0
 """Edge refinement moving a corner further than this has locked onto something else."""
 
-
 @dataclass(frozen=True, eq=False)  # eq on arrays is ambiguous; compare fields explicitly
 class MarkerPose:
     """A detected marker's pose in the world frame.

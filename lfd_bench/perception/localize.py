@@ -145,7 +145,9 @@ class VisionPerception:
             image = self.image_noise.apply(image, rng)
         return image
 
-    def extrinsics(self, scene: Scene, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+    def extrinsics(
+        self, scene: Scene, rng: np.random.Generator
+    ) -> tuple[np.ndarray, np.ndarray]:
         """The camera pose the calibration gives (the true one when there is no error model)."""
         cam_R, cam_p = camera_extrinsics(scene.model, scene.data, scene.task.camera)
         if self.calibration is None:

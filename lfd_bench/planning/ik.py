@@ -112,7 +112,9 @@ class SiteIK:
         t = self.configuration.get_transform_frame_to_world(self.site, "site")
         return Pose(np.asarray(t.translation()), np.asarray(t.rotation().wxyz))
 
-    def solve(self, target: Pose, q_init: np.ndarray, max_iters: int | None = None) -> np.ndarray:
+    def solve(
+        self, target: Pose, q_init: np.ndarray, max_iters: int | None = None
+    ) -> np.ndarray:
         """Joints (D,) putting the site at ``target``, warm-started from ``q_init``.
 
         Raises :class:`PlanningError` when the residual stays above :attr:`accept`.

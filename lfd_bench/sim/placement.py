@@ -50,8 +50,6 @@ def _setup_poses(task: TaskSpec, rng: np.random.Generator | None) -> Placement:
                             rng.uniform(*start.range_yaw))  # fmt: skip
         out[BASE_KEY] = Pose(np.array([x + ox, y + oy, 0.0]), yaw_quat(yaw + oyaw))
     return out
-
-
 _MAX_DRAWS = 1000
 _MAX_RESTARTS = 20
 """Whole placements tried afresh when an object finds no room beside the ones drawn before it

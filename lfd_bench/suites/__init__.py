@@ -122,7 +122,9 @@ def suites() -> dict[str, Suite]:
     """Every suite, built-in and from entry points; refuses two suites of one name."""
     found: dict[str, Suite] = {}
     candidates = [importlib.import_module(m).SUITE for m in BUILTIN]
-    candidates += [_from_entry_point(ep) for ep in metadata.entry_points(group=ENTRY_POINT_GROUP)]
+    candidates += [
+        _from_entry_point(ep) for ep in metadata.entry_points(group=ENTRY_POINT_GROUP)
+    ]
     for suite in candidates:
         if suite.name in found:
             raise LfdBenchError(f"two suites are named {suite.name!r}")

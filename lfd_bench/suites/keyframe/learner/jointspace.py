@@ -29,8 +29,6 @@ JOINT_SPACE_KEY = 100
 """``Plan.tcp_reference`` key of the first joint-space move's left arm; move k, arm i is at
 ``JOINT_SPACE_KEY + 2 k + i``."""
 NAMES = ("get ready", "back to origin")
-
-
 def joint_move(
     name: str, q0: np.ndarray, q1: np.ndarray, max_speed: float, min_span: float = 1e-4
 ) -> ArmSegment | None:
