@@ -408,3 +408,105 @@ def test_an_object_the_demonstration_left_where_it_stood_is_left_out() -> None:
     skipped: list[str] = []
     out = actions_from(NS(pre=None, actions=[act]), get_task("household/lay-table-v1"), skipped)
     assert out == [] and skipped == ["plate: not moved by the demonstration (0.3 cm)"]
+
+
+def test_the_glass_is_grasped_and_put_down_unbroken(glass_trial):
+    """The prismatic wrap (F1 and F2 at half torque against F3, closed at a limited speed) and
+    the filtered guards keep every contact force on the glass from anything but the fingers
+    under lay-table's "unbroken" limit of 6 weights (4.6 here; 8.6 with the fingers closing at
+    full speed)."""
+    from lfd_bench.suites.household.predicates import impact_g
+
+    scene, _, _ = glass_trial
+    assert impact_g(scene, "glass") < 6.0
+
+
+def test_a_posture_sets_its_own_finger_torques_and_others_restore_the_hands():
+    from lfd_bench.sim.scene import scene_for
+    from lfd_bench.suites.household.robot import FINGER_TORQUE, PAIRED_FINGER_TORQUE
+
+    scene = scene_for("household/lay-table-v1")
+    acts = scene.hand_acts[0]
+    scene.set_hand(0, "prismatic")
+    limits = scene.model.actuator_forcerange[acts, 1]
+    assert np.allclose(limits[1:], (PAIRED_FINGER_TORQUE, PAIRED_FINGER_TORQUE, FINGER_TORQUE))
+    scene.set_hand(0, "circular")
+    assert np.allclose(scene.model.actuator_forcerange[acts, 1][1:], FINGER_TORQUE)
+    scene.set_hand(0, "open")
+
+
+def test_guards_read_a_filtered_force_and_yield_across_the_approach(motion):
+    m, q = motion
+    m.planner.set_reference(m.planner.model.qpos0.copy())  # a trial may have moved the base
+    down = mat_to_quat(np.array([[1.0, 0, 0], [0, -1, 0], [0, 0, -1]]))
+    grasp = Pose(np.array([0.6, 0.0, 0.95]), down)
+    pre = Pose(grasp.pos + (0.0, 0.0, 0.08), down)
+    seg = rules.approach(m, m.planner.solve(pre, q), pre, grasp)
+    assert seg.filter_s == rules.GUARD_FILTER_S > 0
+    assert seg.yield_m_s_per_n == rules.APPROACH_YIELD_M_S_PER_N > 0
+    assert rules.grasp("prismatic").speed_rad_s == rules.CLOSE_SPEED_RAD_S > 0
+    assert rules.release().speed_rad_s == 0.0
+
+
+def test_a_mapped_grasp_far_from_its_object_is_left_out() -> None:
+    """A mapped grasp with the TCP metres from the object was not a grasp of it (unpack seed
+    8128: a jar's, 1.9 m off, put its put-down outside the room): reported, not planned."""
+    from types import SimpleNamespace as NS
+
+    from lfd_bench.suites.household.learner.learner import actions_from
+    from lfd_bench.tasks import get_task
+
+    before = np.array([0.15, 1.70, 0.90, 1.0, 0.0, 0.0, 0.0])
+    far = np.array([-0.46, 1.83, -0.16, 1.0, 0, 0, 0])
+    act = NS(obj="jar", mapped=NS(hand_pose_object=far, power=False),
+             pose_before=before, pose_after=before + [0.5, 0.0, 0, 0, 0, 0, 0],
+             interval=NS(t_grasp=2.7), support_before="counter",
+             support_after="shelf")  # fmt: skip
+    skipped: list[str] = []
+    out = actions_from(NS(pre=None, actions=[act]), get_task("household/unpack-groceries-v1"),
+                       skipped)  # fmt: skip
+    assert out == [] and len(skipped) == 1 and "1.89 m from it" in skipped[0]
+
+
+def test_the_base_never_stands_outside_the_rooms_walls() -> None:
+    from lfd_bench.suites.household.learner.mobile import FreeSpace
+    from lfd_bench.suites.household.learner.room_map import room_map
+
+    room = room_map()
+    inside = FreeSpace(room.obstacles, 0.3, inside=room.floor)
+    beyond = np.array([[3.35, 0.23], [0.0, -2.6]])  # east of the cupboard's wall, south of all
+    assert not inside.free(beyond).any()
+    assert FreeSpace(room.obstacles, 0.3).free(beyond).all(), "thin walls alone let it out"
+    assert inside.free(np.array([[0.0, 0.0]])).all()
+
+
+def test_a_processes_first_reach_plans_as_every_later_one():
+    """The IK seeds are computed once per process and set the arm planner's reference on the
+    way: computed inside the first reach test, after its base was set, they made that first
+    test solve for a base elsewhere (a worker's first trial planned differently)."""
+    from collections import Counter
+
+    from lfd_bench.harness.trial import perceived_qpos, prepare
+    from lfd_bench.learners.base import PlanningContext
+    from lfd_bench.perception.localize import get_perception
+    from lfd_bench.sim.scene import scene_for
+    from lfd_bench.suites.household.learner.arm_model import ik_seeds
+    from lfd_bench.suites.household.learner.learner import TrialPlanner
+    from lfd_bench.tasks import get_task
+
+    task = get_task("household/lay-table-v1")
+    scene = scene_for(task.id)
+    prepare(scene, 11)
+    est = get_perception("oracle", 0.0, 0.0).localize(scene, np.random.default_rng(11))
+    ctx = PlanningContext(task, scene.arm_q(), scene.model.opt.timestep, model=scene.model,
+                          qpos=perceived_qpos(scene, est))  # fmt: skip
+    tp = TrialPlanner(ctx, np.random.default_rng(11), est)
+    down = mat_to_quat(np.array([[1.0, 0, 0], [0, -1, 0], [0, 0, -1]]))
+    poses = [Pose(np.array([0.36, 1.5, 1.08]), down), Pose(np.array([0.36, 1.5, 1.0]), down)]
+    base, _ = tp.base_for(tp.room.supports["counter"], poses, tp.tuck)
+    tp._why = Counter()
+    ik_seeds.cache_clear()
+    first = tp.reach(base, poses, tp.tuck)
+    later = tp.reach(base, poses, tp.tuck)
+    assert first is not None and later is not None, dict(tp._why)
+    assert np.allclose(first, later)

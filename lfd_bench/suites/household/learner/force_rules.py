@@ -5,20 +5,22 @@ constraints depending on the execution context":
 
 * **Approach**: "The main approach direction vector is determined. Force control is set to 0 in
   orthogonal direction to the approach vector. Along the grasp direction a maximum force threshold
-  is been selected." Here: a straight, slow Cartesian move along the approach direction that is a
-  :class:`~lfd_bench.planning.plan.GuardedSegment` on the wrist force sensor: it stops when the
-  hand is pushed back along the approach by more than :data:`APPROACH_FORCE_N`. *Zero force across
-  the approach is not modelled*: the executor has position servos only (no force or impedance
-  mode), so the hand is as stiff sideways as the arm's servo gains make it, and the guard reads
-  only the force's component along the approach. The move is slow (:data:`APPROACH_SPEED_M_S`)
-  so that a touch stops it before it shoves; the sideways give is the servos' finite stiffness,
-  nothing more.
+  is been selected." Here: a straight Cartesian move along the approach direction that is a
+  :class:`~lfd_bench.planning.plan.GuardedSegment` on the wrist force sensor, read through a
+  low-pass filter (:data:`GUARD_FILTER_S`): it stops when the hand is pushed back along the
+  approach by more than :data:`APPROACH_FORCE_N`. Across the approach the arm gives way to the
+  filtered force (an admittance, :data:`APPROACH_YIELD_M_S_PER_N`): the executor has position
+  servos only, so "force control set to 0" is a set-point that yields. The move is slow
+  (:data:`CONTACT_SPEED_M_S`) wherever a part of the hand may meet the object.
 * **Grasp**: "Set force control to 0 in all directions", then "force controlled grasping by closing
-  the fingers". Here: a :class:`~lfd_bench.planning.plan.HandSegment` (the arm holds still at its
-  set-point) commanding the mapped posture; the Barrett-like hand's finger servos are force-limited
-  (their MJCF ``forcerange``), so the fingers close until the object stops them and then push with
-  at most that force: force-limited closing, not a touch-guarded one (the executor has no guard on
-  a hand segment).
+  the fingers". Here: a :class:`~lfd_bench.planning.plan.HandSegment` (the arm holds still at
+  its set-point) commanding the mapped posture at a limited set-point speed
+  (:data:`CLOSE_SPEED_RAD_S`), so the fingers meet the object slowly; the Barrett-like hand's
+  finger servos are force-limited (their MJCF ``forcerange``, F1 and F2 at half in a prismatic
+  wrap, robot.py), so each finger then pushes with at most that torque. The arm does not yield
+  while the fingers close: an admittance on the wrist force there (2-5 mm/s per N) loaded the
+  counter more, not less (seed 7's top grasp of the glass: 3.3 weights stiff, 6.3 and 10.5
+  yielding).
 * **Retract**: "The main approach direction vector is determined" again: straight back along the
   approach (and up for a grasp from the side), plain position control.
 * **Transfer**: "Segments of basic movements are chunked into complex robot moves depending on
@@ -61,7 +63,7 @@ pose, perception's and the localisation's errors, the overshoot), is made at
 :data:`CONTACT_SPEED_M_S`; the rest at the move's own speed."""
 CONTACT_SPEED_M_S = 0.015
 """TCP speed (m/s) into contact: the arm is stiff, so the force builds by tens of newtons per
-centimetre pressed; at 1.5 cm/s the guard's 10 ms debounce presses on by 0.15 mm (at 5 cm/s
+centimetre pressed; at 1.5 cm/s the filtered guard's ~10 ms lag presses on by 0.15 mm (at 5 cm/s
 a glass was pressed into the counter with 27-35 N, over 6 times its weight)."""
 PLACE_SPEED_M_S = 0.02
 """TCP speed (m/s) of the guarded put-down: slower than the approach, since the load lands with
@@ -80,13 +82,37 @@ APPROACH_OVERSHOOT_M = 0.01
 """How far past the mapped grasp pose a guarded approach may go if it feels nothing."""
 SETTLE_S = 0.4
 """Seconds the arm holds still before a guarded move (its servos' ringing dies out in ~0.2 s)."""
-APPROACH_DEBOUNCE_S = 0.03
-"""How long an approach's force condition must hold (the executor's default): the arm is stiff,
-so every millisecond pressing on costs newtons (30 ms pressed a glass into the counter with
-35 N)."""
-PLACE_DEBOUNCE_S = 0.03
-"""... and a put-down's: longer, so a knock of the load in the fingers does not end it early;
-the put-down is slow (:data:`PLACE_SPEED_M_S`), so 30 ms presses on by 0.6 mm."""
+GUARD_FILTER_S = 0.01
+"""Time constant (s) of the low-pass filter the guards read the wrist force through (a cut-off
+of 16 Hz, as a DLR/ATI-class F/T sensor's configurable filter, approx.). It replaces a 30 ms
+debounce on the raw reading, which a fingertip bouncing on the glass (contact pulses of a few
+milliseconds, each of tens of newtons) never satisfied: the guard pressed on until the grasp
+pose. Filtered, a 5 ms pulse of 10 N lifts the reading by about 4 N, over the thresholds; the
+arm's own acceleration (the ~1.2 kg hand at <= 0.2 m/s^2, < 0.3 N) stays under them."""
+APPROACH_DEBOUNCE_S = 0.02
+"""How long the *filtered* force must stay over an approach's threshold. At 4 ms (two physics
+steps) the approach stopped on a fingertip grazing the glass, short of the grasp pose, and the
+wrap closed beside it (the glass was not grasped: tests/test_household_execution.py's seed-7
+trial); 20 ms on the filtered force waits for the palm's contact."""
+PLACE_DEBOUNCE_S = 0.004
+"""... and a put-down's (two physics steps: the load landing is the only contact expected)."""
+APPROACH_YIELD_M_S_PER_N = 0.002
+"""§4's "force control is set to 0 in orthogonal direction to the approach vector", as an
+admittance: across the approach the hand gives way to the (filtered) wrist force at 2 mm/s per
+newton. The open Barrett fingers leave 8 cm for a 7 cm glass; with the perception's 5 mm and the
+base's tracking error a proximal link slid along the glass's side and wedged it against the
+palm (20 N sideways, unseen by a guard that reads only along the approach). At 2 mm/s per N the
+hand's give has a time constant of tens of milliseconds on a stiff contact, slower than the
+guard's 10 ms filter, so it does not chatter."""
+CLOSE_SPEED_RAD_S = 0.5
+"""Proximal set-point speed (rad/s) of a grasp's close. Commanded at once, a finger's servo
+saturates and the finger swings in at about 2 rad/s (its damping's limit) with the reflected
+inertia of its drive (armature 0.005 kg m^2: some 3 kg at a contact 4 cm out) and strikes the
+glass (contacts of 30-45 N rattling between F1 and F3, the counter loaded with 14-17 weights).
+At 0.5 rad/s a finger meets the object at a quarter of that speed and its grip builds over
+0.2 s as the set-point passes the contact by the servo's 0.1 rad saturation (the BH8's
+controller closes at a set velocity and stops the finger when it stalls, Barrett's manual,
+approx.). A 7 cm glass is met within 0.15 rad, inside :data:`GRASP_S`."""
 CHUNK_TURN_DEG = 20.0
 """Largest change of direction (deg) within one transfer chunk."""
 CHUNK_SPEED_RATIO = 2.0
@@ -161,12 +187,14 @@ class ArmMotion:
 
     def guarded(self, name: str, q_arm: np.ndarray, start: Pose, goal: Pose, push: np.ndarray,
                 threshold: float, speed: float = APPROACH_SPEED_M_S,
-                debounce: float = APPROACH_DEBOUNCE_S) -> GuardedSegment:  # fmt: skip
+                debounce: float = APPROACH_DEBOUNCE_S, yield_rate: float = 0.0,
+                zone: float = CONTACT_ZONE_M) -> GuardedSegment:  # fmt: skip
         """A slow straight TCP move that stops when the force on the hand along ``push`` (world,
-        unit) passes ``threshold`` newtons."""
+        unit) passes ``threshold`` newtons; its last ``zone`` metres at
+        :data:`CONTACT_SPEED_M_S`."""
         dist = float(np.linalg.norm(np.asarray(goal.pos) - np.asarray(start.pos)))
-        if dist > CONTACT_ZONE_M + 0.01:  # at speed to the contact zone, then slowly into it
-            u = 1.0 - CONTACT_ZONE_M / dist
+        if dist > zone + 0.01:  # at speed to the contact zone, then slowly into it
+            u = 1.0 - zone / dist
             mid = Pose(np.asarray(start.pos) + u * (np.asarray(goal.pos) - start.pos), goal.quat)
             far = self.planner.straight_line(start, mid, q_arm, spacing=0.005)
             near = self.planner.straight_line(mid, goal, far[-1], spacing=0.005)
@@ -179,7 +207,8 @@ class ArmMotion:
         push = np.asarray(push, dtype=float)
         push = push / np.linalg.norm(push)
         return GuardedSegment(name, t, self.full(path), self.sensor, tuple(push.tolist()),
-                              threshold, debounce_s=debounce)  # fmt: skip
+                              threshold, debounce_s=debounce, filter_s=GUARD_FILTER_S,
+                              yield_m_s_per_n=yield_rate)  # fmt: skip
 
 
 def settle(motion: ArmMotion, q_arm: np.ndarray, name: str = "settle") -> ArmSegment:
@@ -199,18 +228,27 @@ def approach_direction(pre: Pose, grasp: Pose) -> np.ndarray:
     return d / n
 
 
-def approach(motion: ArmMotion, q_arm: np.ndarray, pre: Pose, grasp: Pose) -> GuardedSegment:
+def approach(motion: ArmMotion, q_arm: np.ndarray, pre: Pose, grasp: Pose,
+             straddle: float = 0.0) -> GuardedSegment:  # fmt: skip
     """Approach rule: along the approach direction to (a little past) the grasp pose, stopping
-    on a push back along it of :data:`APPROACH_FORCE_N`."""
+    on a push back along it of :data:`APPROACH_FORCE_N`. ``straddle``: how far (m) the open
+    fingers reach past the object along the approach at the grasp (a wrap from the side: the
+    TCP ends beyond the object's axis); the slow contact zone grows by it, since the fingertips
+    pass beside the object all that way. At 5 cm/s there, F1's tip struck a glass seen 13 mm
+    off with 12.7 N (6.7 weights on the counter; seed 202, trial 0), a pulse the guard along the
+    approach never stopped on."""
     a = approach_direction(pre, grasp)
     beyond = Pose(np.asarray(grasp.pos) + a * APPROACH_OVERSHOOT_M, grasp.quat)
-    return motion.guarded("approach", q_arm, pre, beyond, -a, APPROACH_FORCE_N)
+    return motion.guarded("approach", q_arm, pre, beyond, -a, APPROACH_FORCE_N,
+                          yield_rate=APPROACH_YIELD_M_S_PER_N,
+                          zone=CONTACT_ZONE_M + max(0.0, straddle))  # fmt: skip
 
 
 def grasp(posture: str, arm: int = 0) -> HandSegment:
     """Grasp rule: the arm held (no force on it), the fingers closed into the mapped posture by
     their force-limited servos."""
-    return HandSegment(f"grasp ({posture})", posture, GRASP_S, arm=arm)
+    return HandSegment(f"grasp ({posture})", posture, GRASP_S, arm=arm,
+                       speed_rad_s=CLOSE_SPEED_RAD_S)  # fmt: skip
 
 
 def release(arm: int = 0) -> HandSegment:
