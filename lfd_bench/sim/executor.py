@@ -182,7 +182,8 @@ class Executor:
         ):
             self._step(trace, target + offset, feed_forward)
             raw = self._force_world(segment.sensor) - start
-            force += gain * (raw - force)  # first-order low-pass (gain 1: the raw reading)
+            # First-order low-pass; unfiltered, the raw reading itself (bit for bit).
+            force = force + gain * (raw - force) if segment.filter_s > 0 else raw
             pushed = float(force @ direction)
             if segment.yield_m_s_per_n > 0:
                 across = force - pushed * direction
