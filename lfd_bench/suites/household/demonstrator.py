@@ -305,6 +305,16 @@ class _Person:
             self._sample(t, q)
         self.wrist, self.q = Pose(w1.pos.copy(), w1.quat.copy()), q1.copy()
 
+    def _strength(self, fingers: tuple[str, ...], factor: float) -> None:
+        """Set the servo stiffness of ``fingers`` to ``factor`` times :data:`~.human_hand.
+        FINGER_KP` (a grasp's :attr:`~.human_hand.HandGrasp.strength`; 1 restores it)."""
+        kp = hand.FINGER_KP * factor
+        for i, name in enumerate(hand.JOINTS):
+            if name.split("_")[0] in fingers:
+                a = self.h.act[i]
+                self.m.actuator_gainprm[a, 0] = kp
+                self.m.actuator_biasprm[a, 1] = -kp
+
     def _reflex(self, t: float) -> np.ndarray:
         """The triggered grip response's extra servo target at time ``t`` (zero outside it)."""
         if self.touchdown is None or self.reflex_gain is None:
@@ -367,7 +377,10 @@ class _Person:
         grasp_frame = Pose(obj.pos.copy(), yaw_quat(heading))
         wrist_grasp = grasp_frame @ g.wrist
         approach = grasp_frame.rotation @ g.approach
-        pre = Pose(wrist_grasp.pos - action.approach_distance * approach, wrist_grasp.quat)
+        pre = Pose(
+            wrist_grasp.pos - action.approach_distance * approach + np.array([0, 0, g.rise]),
+            wrist_grasp.quat,
+        )
         high = max(obj.pos[2] + height, self.wrist.pos[2]) + action.transfer_height
         above = Pose(np.array([pre.pos[0], pre.pos[1], max(high, pre.pos[2])]), pre.quat)
         # Reach: up and over to above the pre-grasp, down to it (pre-shaping on the way).
@@ -376,6 +389,7 @@ class _Person:
         self.move(action.reach_s * 0.5, self._jittered(mid, 2.0), g.preshape)
         self.move(action.reach_s * 0.5, self._jittered(pre), g.preshape)
         self.move(APPROACH_S, self._jittered(wrist_grasp, 0.3))
+        self._strength(g.fingers, g.strength)
         self.move(CLOSE_S, q=g.closed)
         t_grasp = float(self.d.time)
         self.move(HOLD_S)
@@ -418,6 +432,7 @@ class _Person:
         # its support once the others have opened.
         self.move(UNLOAD_FRACTION * OPEN_S, q=g.contact)
         self.move((1.0 - UNLOAD_FRACTION) * OPEN_S, q=g.release)
+        self._strength(g.fingers, 1.0)
         retreat_dir = approach if g.approach[2] == 0 else np.array([0.0, 0.0, -1.0])
         retreat = Pose(
             self.wrist.pos - 0.08 * retreat_dir + np.array([0, 0, 0.03]), self.wrist.quat

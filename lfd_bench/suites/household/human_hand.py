@@ -503,6 +503,12 @@ class HandGrasp:
     fingers: tuple[str, ...]
     opened: np.ndarray | None = None
     """The posture that lets go, where a grasp has its own (None: :attr:`release`'s rule)."""
+    rise: float = 0.0
+    """How much higher (m) than the grasp the pre-grasp is (the approach comes in from above)."""
+    strength: float = 1.0
+    """How much stiffer than :data:`FINGER_KP` the grasping fingers' servos are while they hold
+    (a person squeezes harder where the load needs it: grip force scales with the load and its
+    torque: Johansson and Westling 1984; Goodwin, Jenmalm and Johansson 1998, J. Neurosci. 18)."""
 
     @property
     def release(self) -> np.ndarray:
@@ -666,6 +672,80 @@ def _top(
     )
 
 
+def _push(q: np.ndarray, finger: str, move: np.ndarray) -> np.ndarray:
+    """``q`` with ``finger``'s joints turned so that its pad moves by ``move`` (wrist frame, m)
+    to first order (damped pseudo-inverse of the pad's Jacobian, within the joint ranges).
+
+    A servo target past a contact this way drives the pad straight along ``move``: the
+    nearest reachable point of a far target (:func:`solve_posture`) can lie off to the side,
+    and a thumb driven there slid sideways off a plate's rim."""
+    idx = [i for i, n in enumerate(JOINTS) if n.split("_")[0] == finger]
+    row = FINGERS.index(finger)
+    tip = fingertips_local(q)[row]
+    jac = np.zeros((3, len(idx)))
+    for k, i in enumerate(idx):
+        dq = q.copy()
+        dq[i] += 1e-5
+        jac[:, k] = (fingertips_local(dq)[row] - tip) / 1e-5
+    step = jac.T @ np.linalg.solve(jac @ jac.T + 1e-6 * np.eye(3), move)
+    out = q.copy()
+    out[idx] += step
+    lo, hi = joint_ranges().T
+    return np.clip(out, lo, hi)
+
+
+def _rim_hook(radius: float, height: float, under_z: float) -> HandGrasp:
+    """A plate taken by its near rim (Cutkosky 1989: a two-finger precision pinch): the thumb's
+    pad on top of the rim near its edge, the index hooked under it further in, the hand over
+    the edge with the fingers pointing down (the others curled out of the way).
+
+    Why this way round: a plate held at one edge hangs its weight ``radius`` from the grasp, so
+    only a couple of a downward force at the edge and an upward one further in holds it level;
+    a pinch across the rim (thumb outside the edge, index in the well) pushes it down further
+    in and lets it tip about its far side. The lever between the pads is how far a fingertip
+    fits under the rim (1.5-2 cm), so the pinch is about weight x radius / lever, 20-30 N for a
+    0.4 kg plate: a firm human pinch (tip pinch 5-8 kgf maximum, Swanson, Matev and de Groot
+    1970), hence :attr:`HandGrasp.strength`.
+
+    The index's posture is set, not solved (:data:`RIM_INDEX_DEG`): its middle and distal
+    phalanges level under the rim, pad up, the knuckles clear of the support; the thumb and
+    where the hand is are solved together so that the index's pad is at ``under_z`` (m above the
+    support) :data:`RIM_INDEX_IN` in from the edge and the thumb's on the rim's top
+    :data:`RIM_THUMB_IN` in. The hand slides in along the approach (grasp frame +x) with the
+    thumb raised, then closes: the thumb presses down, the index up."""
+    tilt, mcp, pip = RIM_INDEX_DEG
+    a = np.radians(tilt)
+    distal = np.array([np.sin(a), 0.0, -np.cos(a)])
+    palmar = np.array([np.cos(a), 0.0, np.sin(a)])
+    axes = np.column_stack([palmar, np.cross(distal, palmar), distal])
+    # The thumb starts from its posture in a small thumb-index pinch (:func:`_top`).
+    base = posture(
+        thumb_cmc_abd=-16.0, thumb_cmc_flex=8.0, thumb_cmc_rot=-7.0, thumb_mcp=32.0,
+        thumb_ip=19.0, index_mcp=mcp, index_pip=pip,
+        **{k: v for k, v in CURLED.items() if not k.startswith("index")},
+    )  # fmt: skip
+    index = np.array([-radius + RIM_INDEX_IN, 0.0, under_z])
+    thumb = np.array([-radius + RIM_THUMB_IN, 0.0, height + 0.002])
+    mid = 0.5 * (thumb + index)
+    goal = {"thumb": axes.T @ (thumb - mid), "index": axes.T @ (index - mid)}
+    start = fingertips_local(base)[1] - goal["index"]
+    contact, centre = solve_centred(goal, base, start, free=("thumb",))
+    origin = mid - axes @ centre
+    up = axes.T @ np.array([0.0, 0.0, 1.0])
+    tips = fingertips_local(contact)
+    inward = axes.T @ np.array([1.0, 0.0, 0.0])
+    press = -RIM_PRESS_M * (up + RIM_THUMB_OUTWARD * inward)
+    closed = _push(_push(contact, "thumb", press), "index", RIM_PRESS_M * up)
+    preshape = _push(contact, "thumb", 0.02 * up)
+    opened = _push(preshape, "index", -RIM_LET_GO_M * up)
+    del tips
+    wrist = Pose(origin, _mat_quat(axes))
+    return HandGrasp(
+        "thumb_index", wrist, np.array([1.0, 0.0, 0.0]), preshape, contact, closed,
+        ("thumb", "index"), opened=opened, strength=RIM_STRENGTH, rise=RIM_RISE_M,
+    )  # fmt: skip
+
+
 def _mat_quat(mat: np.ndarray) -> np.ndarray:
     from lfd_bench.geometry import mat_to_quat
 
@@ -680,6 +760,34 @@ RIM_RADIUS = 0.09
 adult's thumb-to-middle span is about 15-18 cm (Garrett 1971), the hand's solved span less."""
 RIM_PINCH = 0.03
 """Width pinched at a rim (m): the rim's slope from the well to the edge."""
+RIM_UNDER_Z = 0.018
+"""Height of the index pad's centre under a plate's rim (m, above the support): the finger's
+skin 4-5 mm above the support, its top just under the rim's underside."""
+RIM_INDEX_DEG = (0.0, 0.0, 90.0)
+"""A rim hook's hand (deg): the fingers point this far inwards from straight down (the hand
+reaches forwards and down over the plate's near edge, wrist flexed), the index's MCP and PIP
+flexion (its DIP straight): tilt + MCP + PIP = 90 puts its middle and distal phalanges level,
+pad up, under the rim."""
+RIM_THUMB_IN = 0.012
+"""The thumb pad's distance in from the rim's edge (m)."""
+RIM_INDEX_IN = 0.024
+"""The index pad's distance in from the rim's edge (m): as far under it as the fingertip fits."""
+RIM_THUMB_OUTWARD = 1.0
+"""The thumb of a rim hook is driven outwards as well as down (this much per metre down): the
+rim's top slopes down inwards, and a thumb pressed straight down slid inwards along it, towards
+the index, till the pinch's lever (and its couple) was gone."""
+RIM_LET_GO_M = 0.008
+"""Letting go of a rim hook, the index's pad drops this far (m) off the rim's underside before
+the hand slides back out from under it."""
+RIM_RISE_M = 0.02
+"""A rim hook's pre-grasp is this much (m) higher than the grasp: the last centimetres come in
+slightly from above, so a hooked index a few millimetres over the support does not catch on
+it."""
+RIM_PRESS_M = 0.01
+"""How far past its contact point each pad of a rim hook is driven (m), the thumb down and the
+index up: blocked by the rim, the servos' error is the pinch."""
+RIM_STRENGTH = 12.0
+"""Servo stiffness factor of a rim hook's thumb and index (:attr:`HandGrasp.strength`)."""
 GRASP_TYPES = ("thumb_index", "tripod", "power_sphere", "medium_wrap")
 """The grasp types this hand performs (the four of the paper's Fig. 7)."""
 
@@ -695,9 +803,11 @@ def hand_grasp(
     if grasp_type in ("thumb_index", "tripod", "power_sphere"):
         # Fingertips 1.5 cm below a tall object's rim; on a flat one (a saucer) near its top
         # edge, the pads clear of the table.
+        if radius > RIM_RADIUS and grasp_type == "thumb_index":
+            return _rim_hook(radius, height, RIM_UNDER_Z if grip is None else grip)
         if radius > RIM_RADIUS:
-            # Wider than the hand spans (a dinner plate): pinched at the near rim, the thumb
-            # outside its edge, the finger(s) in the well against the rim.
+            # Wider than the hand spans: pinched at the near rim, the thumb outside its edge,
+            # the fingers in the well against the rim.
             grip = height - 0.004 if grip is None else grip
             return _top(grasp_type, RIM_PINCH, grip, radius - RIM_PINCH / 2 + 0.004, FLAT_DEPTH)
         if grip is None:
