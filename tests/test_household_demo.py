@@ -100,16 +100,7 @@ def test_the_same_seed_gives_the_same_demonstration_another_differs(short_demos)
     assert not np.array_equal(a.stream("glove/joints").x[:50], c.stream("glove/joints").x[:50])
 
 
-NOT_YET = pytest.mark.xfail(
-    reason=(
-        "not yet carried: a pinch of a flat rim from above has its couple the wrong way round"
-        " for the weight (plate placed on 0 of seeds 0-10)"
-    ),
-    strict=False,
-)
-
-
-@pytest.mark.parametrize("obj", [pytest.param("plate", marks=NOT_YET), "saucer", "cup", "glass"])
+@pytest.mark.parametrize("obj", ["plate", "saucer", "cup", "glass"])
 def test_every_object_reaches_its_place_upright_in_the_physics(demo, obj):
     action = next(a for a in demo.meta["truth/actions"] if a["object"] == obj)
     pose = demo.stream(f"truth/object/{obj}/pose").x

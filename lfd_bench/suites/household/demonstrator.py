@@ -67,6 +67,10 @@ FIELD_STREAM = 0xF1E
 """The room's field distortion: ``default_rng([FIELD_STREAM, seed])``."""
 PARK = (0.0, 0.0, -0.5)
 """Where the hand waits, collisions off, when no one demonstrates."""
+SETTLE_S = 0.3
+"""After the demonstration the items settle this long before the task's predicate judges them."""
+SETTLE_HZ = 25.0
+"""The settling is logged for the predicate at this rate (the trial trace's)."""
 TRUTH_HZ = 100.0
 """Rate of the ``truth/`` streams."""
 
@@ -619,7 +623,14 @@ def record_script(scene: Scene, script: GloveScript, seed: int) -> Demonstration
         scene.set_base_pose(Pose(np.array([x, y, 0.0]), yaw_quat(np.radians(yaw))))
         mujoco.mj_forward(scene.model, scene.data)
     demo = record_on_stage(stage_of(scene), script, seed, scene.task.id)
-    mujoco.mj_step(scene.model, scene.data, nstep=int(0.3 / scene.model.opt.timestep))
+    # The person's own result is judged on what is left once the hand is gone (parked): the
+    # items settle for SETTLE_S, logged at the trial trace's 25 Hz (what rests on what: the cup
+    # on its saucer). The person's motion is not in that log: the glove is no robot hand to
+    # the scene's logs, so its grip would read as impacts on what it holds.
+    steps = max(1, int(round(1.0 / (SETTLE_HZ * scene.model.opt.timestep))))
+    for _ in range(int(round(SETTLE_S * SETTLE_HZ))):
+        mujoco.mj_step(scene.model, scene.data, nstep=steps)
+        scene.sample()
     success, failure, _ = evaluate_success(scene)
     demo.meta["task_success"] = bool(success)
     demo.meta["task_failure"] = failure
