@@ -113,6 +113,13 @@ def test_every_object_reaches_its_place_upright_in_the_physics(demo, obj):
     assert tilt < 10.0
 
 
+def test_the_person_lays_the_table_by_the_tasks_own_criterion(demo):
+    """The demonstration's own result is judged by the task's predicate on the settled items
+    (the cup's contact with its saucer included): all four pieces placed, task done."""
+    assert all(a["placed"] for a in demo.meta["truth/actions"])
+    assert demo.meta["task_success"] is True, demo.meta["task_failure"]
+
+
 def test_letting_go_leaves_the_cup_where_it_was_set_down(demo):
     """The release does not sweep the cup: it ends within 1.5 cm of where the person aimed it
     (opening the four fingers while the thumb stayed on the near wall pushed it 3 cm across
@@ -141,10 +148,17 @@ def test_fingertip_forces_show_a_plateau_and_a_peak_at_the_landing(demo):
         assert plateau.min() > 0.3 * plateau.max(), a["object"]
         spread = np.percentile(plateau, 90) - np.percentile(plateau, 10)
         assert spread < 0.8 * np.median(plateau), a["object"]
-        # External forces (Fig. 2 lower): the landing is a peak over the force just before.
-        before = (f.t > a["t_contact_table"] - 0.4) & (f.t < a["t_contact_table"] - 0.05)
-        near = (f.t >= a["t_contact_table"]) & (f.t < a["t_contact_table"] + 0.35)
-        assert total[near].max() > 1.3 * np.median(total[before]), a["object"]
+    # External forces (Fig. 2 lower): the landing is a peak over the force just before, in the
+    # fingertip forces the physics gives. Not asserted on the glove's FSR readings: they
+    # saturate at 10-20 N (sensors.FSR_SATURATION_N), which the plate's rim pinch (about 22 N a
+    # finger) already reaches before it lands, and which flattens the others' peaks too (the
+    # learner's put-down detection on the readings: tests/test_household_analysis.py).
+    truth = demo.stream("truth/forces")
+    sums = truth.x.sum(axis=1)
+    for a in placed:
+        before = (truth.t > a["t_contact_table"] - 0.4) & (truth.t < a["t_contact_table"] - 0.05)
+        near = (truth.t >= a["t_contact_table"]) & (truth.t < a["t_contact_table"] + 0.35)
+        assert sums[near].max() > 1.3 * np.median(sums[before]), a["object"]
 
 
 def test_no_force_while_the_hand_is_empty(demo):

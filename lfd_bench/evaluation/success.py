@@ -49,14 +49,25 @@ def per_step_impacts(fn: Predicate) -> Predicate:
     return judges_contacts(fn)
 
 
+def _registered(name: str) -> Predicate | None:
+    """The predicate ``name``, the suites loaded first if it is not registered yet (None when no
+    suite has it): a scene built before its suite's predicates were imported would otherwise
+    log no contacts for a predicate that judges them."""
+    if name not in _PREDICATES:
+        from lfd_bench.suites import load_all
+
+        load_all()
+    return _PREDICATES.get(name)
+
+
 def wants_impacts(name: str) -> bool:
     """Does the registered predicate ``name`` judge per-step impacts?"""
-    return bool(getattr(_PREDICATES.get(name), "per_step_impacts", False))
+    return bool(getattr(_registered(name), "per_step_impacts", False))
 
 
 def wants_contacts(name: str) -> bool:
     """Does the registered predicate ``name`` judge what touched what?"""
-    return bool(getattr(_PREDICATES.get(name), "judges_contacts", False))
+    return bool(getattr(_registered(name), "judges_contacts", False))
 
 
 def inside_site(scene: Scene, site: str, point: np.ndarray) -> bool:
