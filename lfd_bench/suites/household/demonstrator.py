@@ -400,7 +400,7 @@ class _Person:
         lift = Pose(self.wrist.pos + np.array([0.0, 0.0, LIFT_M]), self.wrist.quat)
         self.move(LIFT_S, lift)
         # Aim the carry with where the object really is in the hand now.
-        in_hand = self.h.wrist(self.d).inverse() @ st.object_pose(action.object)
+        in_hand = self._in_hand(action.object, g)
         target = self._target(action)
         now = st.object_pose(action.object)
         yaw_now = float(np.arctan2(now.rotation[1, 0], now.rotation[0, 0]))
@@ -418,7 +418,7 @@ class _Person:
         # Above the place the person looks again (the object may have shifted in the hand on
         # the way, and the target may have moved) and aims the set-down anew, unless it is no
         # longer in the hand (dropped on the way: the hand just sets down empty).
-        in_hand_now = self.h.wrist(self.d).inverse() @ st.object_pose(action.object)
+        in_hand_now = self._in_hand(action.object, g)
         if np.linalg.norm(in_hand_now.pos - in_hand.pos) < HELD_M:
             target = self._target(action)
             wrist_place = Pose(target.copy(), yaw_quat(yaw)) @ in_hand_now.inverse()
@@ -452,6 +452,30 @@ class _Person:
             "t_contact_table": self.touchdown if self.touchdown is not None else t_release,
             "target": target.tolist(),
         }
+
+    def _in_hand(self, name: str, g: hand.HandGrasp) -> Pose:
+        """The held object's pose in the hand, as the set-down is aimed with.
+
+        Its real pose, except for a grasp that lets the object hang tilted in the pinch
+        (:attr:`~.human_hand.HandGrasp.hangs`: a plate held by its rim): levelled about the
+        grasping fingertips' centre, as it will rest once the support has levelled it. A person
+        sets such an object down with the hand as it is, the far side first, rather than
+        twisting the wrist to level it in the air: aimed with its tilted pose the wrist turned
+        by the tilt during the carry, the plate swung in the pinch and fell on 2 of seeds 0-10
+        and landed 7-13 cm off on others."""
+        pose = self.stage.object_pose(name)
+        wrist = self.h.wrist(self.d)
+        z = pose.rotation[:, 2]
+        axis = np.cross(z, [0.0, 0.0, 1.0])
+        s, c = float(np.linalg.norm(axis)), float(z[2])
+        if not g.hangs or s < 1e-9:
+            return wrist.inverse() @ pose
+        pivot = self.d.site_xpos[self.h.tips[[FINGERS.index(f) for f in g.fingers]]].mean(axis=0)
+        k = axis / s
+        kx = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+        rot = np.eye(3) + s * kx + (1 - c) * (kx @ kx)
+        level = Pose(pivot + rot @ (pose.pos - pivot), _mat_quat(rot @ pose.rotation))
+        return wrist.inverse() @ level
 
     def _target(self, action: PickPlace) -> np.ndarray:
         """World position of the object's base at its place (the script's frame and offset)."""

@@ -503,6 +503,9 @@ class HandGrasp:
     fingers: tuple[str, ...]
     opened: np.ndarray | None = None
     """The posture that lets go, where a grasp has its own (None: :attr:`release`'s rule)."""
+    hangs: bool = False
+    """Whether the object hangs tilted in this grasp (a plate pinched at its rim sags 35-45 deg
+    about the pinch): the person then aims its set-down with it as it will lie, levelled."""
     rise: float = 0.0
     """How much higher (m) than the grasp the pre-grasp is (the approach comes in from above)."""
     strength: float = 1.0
@@ -742,7 +745,7 @@ def _rim_hook(radius: float, height: float, under_z: float) -> HandGrasp:
     wrist = Pose(origin, _mat_quat(axes))
     return HandGrasp(
         "thumb_index", wrist, np.array([1.0, 0.0, 0.0]), preshape, contact, closed,
-        ("thumb", "index"), opened=opened, strength=RIM_STRENGTH, rise=RIM_RISE_M,
+        ("thumb", "index"), opened=opened, strength=RIM_STRENGTH, rise=RIM_RISE_M, hangs=True,
     )  # fmt: skip
 
 
