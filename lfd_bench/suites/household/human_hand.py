@@ -735,13 +735,11 @@ def _rim_hook(radius: float, height: float, under_z: float) -> HandGrasp:
     contact, centre = solve_centred(goal, base, start, free=("thumb",))
     origin = mid - axes @ centre
     up = axes.T @ np.array([0.0, 0.0, 1.0])
-    tips = fingertips_local(contact)
     inward = axes.T @ np.array([1.0, 0.0, 0.0])
     press = -RIM_PRESS_M * (up + RIM_THUMB_OUTWARD * inward)
     closed = _push(_push(contact, "thumb", press), "index", RIM_PRESS_M * up)
     preshape = _push(contact, "thumb", 0.02 * up)
     opened = _push(preshape, "index", -RIM_LET_GO_M * up)
-    del tips
     wrist = Pose(origin, _mat_quat(axes))
     return HandGrasp(
         "thumb_index", wrist, np.array([1.0, 0.0, 0.0]), preshape, contact, closed,
@@ -764,8 +762,9 @@ adult's thumb-to-middle span is about 15-18 cm (Garrett 1971), the hand's solved
 RIM_PINCH = 0.03
 """Width pinched at a rim (m): the rim's slope from the well to the edge."""
 RIM_UNDER_Z = 0.018
-"""Height of the index pad's centre under a plate's rim (m, above the support): the finger's
-skin 4-5 mm above the support, its top just under the rim's underside."""
+"""Height of the index pad's centre under a plate's rim (m, above the support), as aimed: the
+hand sags about 4 mm on the arm's soft weld (:data:`WELD_SOLREF`), which leaves the finger's
+skin a few millimetres over the support and its top against the rim's underside."""
 RIM_INDEX_DEG = (0.0, 0.0, 90.0)
 """A rim hook's hand (deg): the fingers point this far inwards from straight down (the hand
 reaches forwards and down over the plate's near edge, wrist flexed), the index's MCP and PIP
@@ -790,7 +789,9 @@ RIM_PRESS_M = 0.01
 """How far past its contact point each pad of a rim hook is driven (m), the thumb down and the
 index up: blocked by the rim, the servos' error is the pinch."""
 RIM_STRENGTH = 12.0
-"""Servo stiffness factor of a rim hook's thumb and index (:attr:`HandGrasp.strength`)."""
+"""Servo stiffness factor of a rim hook's thumb and index (:attr:`HandGrasp.strength`): 24 N m
+/ rad. The pinch it gives carrying a 0.4 kg plate is about 22 N a finger (lay-table seed 0),
+within an adult's 50-80 N tip pinch (Swanson, Matev and de Groot 1970)."""
 GRASP_TYPES = ("thumb_index", "tripod", "power_sphere", "medium_wrap")
 """The grasp types this hand performs (the four of the paper's Fig. 7)."""
 
