@@ -100,16 +100,7 @@ def test_the_same_seed_gives_the_same_demonstration_another_differs(short_demos)
     assert not np.array_equal(a.stream("glove/joints").x[:50], c.stream("glove/joints").x[:50])
 
 
-NOT_YET = pytest.mark.xfail(
-    reason=(
-        "not yet carried: a pinch of a flat rim from above has its couple the wrong way round"
-        " for the weight (plate placed on 0 of seeds 0-10)"
-    ),
-    strict=False,
-)
-
-
-@pytest.mark.parametrize("obj", [pytest.param("plate", marks=NOT_YET), "saucer", "cup", "glass"])
+@pytest.mark.parametrize("obj", ["plate", "saucer", "cup", "glass"])
 def test_every_object_reaches_its_place_upright_in_the_physics(demo, obj):
     action = next(a for a in demo.meta["truth/actions"] if a["object"] == obj)
     pose = demo.stream(f"truth/object/{obj}/pose").x
@@ -120,6 +111,13 @@ def test_every_object_reaches_its_place_upright_in_the_physics(demo, obj):
     w, x, y, _ = end[3:]
     tilt = np.degrees(np.arccos(np.clip(1 - 2 * (x * x + y * y), -1, 1)))
     assert tilt < 10.0
+
+
+def test_the_person_lays_the_table_by_the_tasks_own_criterion(demo):
+    """The demonstration's own result is judged by the task's predicate on the settled items
+    (the cup's contact with its saucer included): all four pieces placed, task done."""
+    assert all(a["placed"] for a in demo.meta["truth/actions"])
+    assert demo.meta["task_success"] is True, demo.meta["task_failure"]
 
 
 def test_letting_go_leaves_the_cup_where_it_was_set_down(demo):
@@ -150,10 +148,17 @@ def test_fingertip_forces_show_a_plateau_and_a_peak_at_the_landing(demo):
         assert plateau.min() > 0.3 * plateau.max(), a["object"]
         spread = np.percentile(plateau, 90) - np.percentile(plateau, 10)
         assert spread < 0.8 * np.median(plateau), a["object"]
-        # External forces (Fig. 2 lower): the landing is a peak over the force just before.
-        before = (f.t > a["t_contact_table"] - 0.4) & (f.t < a["t_contact_table"] - 0.05)
-        near = (f.t >= a["t_contact_table"]) & (f.t < a["t_contact_table"] + 0.35)
-        assert total[near].max() > 1.3 * np.median(total[before]), a["object"]
+    # External forces (Fig. 2 lower): the landing is a peak over the force just before, in the
+    # fingertip forces the physics gives. Not asserted on the glove's FSR readings: they
+    # saturate at 10-20 N (sensors.FSR_SATURATION_N), which the plate's rim pinch (about 22 N a
+    # finger) already reaches before it lands, and which flattens the others' peaks too (the
+    # learner's put-down detection on the readings: tests/test_household_analysis.py).
+    truth = demo.stream("truth/forces")
+    sums = truth.x.sum(axis=1)
+    for a in placed:
+        before = (truth.t > a["t_contact_table"] - 0.4) & (truth.t < a["t_contact_table"] - 0.05)
+        near = (truth.t >= a["t_contact_table"]) & (truth.t < a["t_contact_table"] + 0.35)
+        assert sums[near].max() > 1.3 * np.median(sums[before]), a["object"]
 
 
 def test_no_force_while_the_hand_is_empty(demo):

@@ -67,6 +67,10 @@ FIELD_STREAM = 0xF1E
 """The room's field distortion: ``default_rng([FIELD_STREAM, seed])``."""
 PARK = (0.0, 0.0, -0.5)
 """Where the hand waits, collisions off, when no one demonstrates."""
+SETTLE_S = 0.3
+"""After the demonstration the items settle this long before the task's predicate judges them."""
+SETTLE_HZ = 25.0
+"""The settling is logged for the predicate at this rate (the trial trace's)."""
 TRUTH_HZ = 100.0
 """Rate of the ``truth/`` streams."""
 
@@ -305,6 +309,16 @@ class _Person:
             self._sample(t, q)
         self.wrist, self.q = Pose(w1.pos.copy(), w1.quat.copy()), q1.copy()
 
+    def _strength(self, fingers: tuple[str, ...], factor: float) -> None:
+        """Set the servo stiffness of ``fingers`` to ``factor`` times :data:`~.human_hand.
+        FINGER_KP` (a grasp's :attr:`~.human_hand.HandGrasp.strength`; 1 restores it)."""
+        kp = hand.FINGER_KP * factor
+        for i, name in enumerate(hand.JOINTS):
+            if name.split("_")[0] in fingers:
+                a = self.h.act[i]
+                self.m.actuator_gainprm[a, 0] = kp
+                self.m.actuator_biasprm[a, 1] = -kp
+
     def _reflex(self, t: float) -> np.ndarray:
         """The triggered grip response's extra servo target at time ``t`` (zero outside it)."""
         if self.touchdown is None or self.reflex_gain is None:
@@ -367,7 +381,10 @@ class _Person:
         grasp_frame = Pose(obj.pos.copy(), yaw_quat(heading))
         wrist_grasp = grasp_frame @ g.wrist
         approach = grasp_frame.rotation @ g.approach
-        pre = Pose(wrist_grasp.pos - action.approach_distance * approach, wrist_grasp.quat)
+        pre = Pose(
+            wrist_grasp.pos - action.approach_distance * approach + np.array([0, 0, g.rise]),
+            wrist_grasp.quat,
+        )
         high = max(obj.pos[2] + height, self.wrist.pos[2]) + action.transfer_height
         above = Pose(np.array([pre.pos[0], pre.pos[1], max(high, pre.pos[2])]), pre.quat)
         # Reach: up and over to above the pre-grasp, down to it (pre-shaping on the way).
@@ -376,13 +393,14 @@ class _Person:
         self.move(action.reach_s * 0.5, self._jittered(mid, 2.0), g.preshape)
         self.move(action.reach_s * 0.5, self._jittered(pre), g.preshape)
         self.move(APPROACH_S, self._jittered(wrist_grasp, 0.3))
+        self._strength(g.fingers, g.strength)
         self.move(CLOSE_S, q=g.closed)
         t_grasp = float(self.d.time)
         self.move(HOLD_S)
         lift = Pose(self.wrist.pos + np.array([0.0, 0.0, LIFT_M]), self.wrist.quat)
         self.move(LIFT_S, lift)
         # Aim the carry with where the object really is in the hand now.
-        in_hand = self.h.wrist(self.d).inverse() @ st.object_pose(action.object)
+        in_hand = self._in_hand(action.object, g)
         target = self._target(action)
         now = st.object_pose(action.object)
         yaw_now = float(np.arctan2(now.rotation[1, 0], now.rotation[0, 0]))
@@ -400,7 +418,7 @@ class _Person:
         # Above the place the person looks again (the object may have shifted in the hand on
         # the way, and the target may have moved) and aims the set-down anew, unless it is no
         # longer in the hand (dropped on the way: the hand just sets down empty).
-        in_hand_now = self.h.wrist(self.d).inverse() @ st.object_pose(action.object)
+        in_hand_now = self._in_hand(action.object, g)
         if np.linalg.norm(in_hand_now.pos - in_hand.pos) < HELD_M:
             target = self._target(action)
             wrist_place = Pose(target.copy(), yaw_quat(yaw)) @ in_hand_now.inverse()
@@ -418,6 +436,7 @@ class _Person:
         # its support once the others have opened.
         self.move(UNLOAD_FRACTION * OPEN_S, q=g.contact)
         self.move((1.0 - UNLOAD_FRACTION) * OPEN_S, q=g.release)
+        self._strength(g.fingers, 1.0)
         retreat_dir = approach if g.approach[2] == 0 else np.array([0.0, 0.0, -1.0])
         retreat = Pose(
             self.wrist.pos - 0.08 * retreat_dir + np.array([0, 0, 0.03]), self.wrist.quat
@@ -433,6 +452,30 @@ class _Person:
             "t_contact_table": self.touchdown if self.touchdown is not None else t_release,
             "target": target.tolist(),
         }
+
+    def _in_hand(self, name: str, g: hand.HandGrasp) -> Pose:
+        """The held object's pose in the hand, as the set-down is aimed with.
+
+        Its real pose, except for a grasp that lets the object hang tilted in the pinch
+        (:attr:`~.human_hand.HandGrasp.hangs`: a plate held by its rim): levelled about the
+        grasping fingertips' centre, as it will rest once the support has levelled it. A person
+        sets such an object down with the hand as it is, the far side first, rather than
+        twisting the wrist to level it in the air: aimed with its tilted pose the wrist turned
+        by the tilt during the carry, the plate swung in the pinch and fell on 2 of seeds 0-10
+        and landed 7-13 cm off on others."""
+        pose = self.stage.object_pose(name)
+        wrist = self.h.wrist(self.d)
+        z = pose.rotation[:, 2]
+        axis = np.cross(z, [0.0, 0.0, 1.0])
+        s, c = float(np.linalg.norm(axis)), float(z[2])
+        if not g.hangs or s < 1e-9:
+            return wrist.inverse() @ pose
+        pivot = self.d.site_xpos[self.h.tips[[FINGERS.index(f) for f in g.fingers]]].mean(axis=0)
+        k = axis / s
+        kx = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+        rot = np.eye(3) + s * kx + (1 - c) * (kx @ kx)
+        level = Pose(pivot + rot @ (pose.pos - pivot), _mat_quat(rot @ pose.rotation))
+        return wrist.inverse() @ level
 
     def _target(self, action: PickPlace) -> np.ndarray:
         """World position of the object's base at its place (the script's frame and offset)."""
@@ -604,7 +647,14 @@ def record_script(scene: Scene, script: GloveScript, seed: int) -> Demonstration
         scene.set_base_pose(Pose(np.array([x, y, 0.0]), yaw_quat(np.radians(yaw))))
         mujoco.mj_forward(scene.model, scene.data)
     demo = record_on_stage(stage_of(scene), script, seed, scene.task.id)
-    mujoco.mj_step(scene.model, scene.data, nstep=int(0.3 / scene.model.opt.timestep))
+    # The person's own result is judged on what is left once the hand is gone (parked): the
+    # items settle for SETTLE_S, logged at the trial trace's 25 Hz (what rests on what: the cup
+    # on its saucer). The person's motion is not in that log: the glove is no robot hand to
+    # the scene's logs, so its grip would read as impacts on what it holds.
+    steps = max(1, int(round(1.0 / (SETTLE_HZ * scene.model.opt.timestep))))
+    for _ in range(int(round(SETTLE_S * SETTLE_HZ))):
+        mujoco.mj_step(scene.model, scene.data, nstep=steps)
+        scene.sample()
     success, failure, _ = evaluate_success(scene)
     demo.meta["task_success"] = bool(success)
     demo.meta["task_failure"] = failure
