@@ -260,9 +260,7 @@ class Scene:
         """Index into :attr:`rigid_names` of the object each geom belongs to, -1 for others."""
         self.rigid_names = [o.name for o in task.rigid_objects]
         from lfd_bench.evaluation import success  # it imports this module
-        from lfd_bench.suites import load
 
-        load(task.suite)  # its predicates registered, whoever built the scene first
         self.logs_contacts = success.wants_contacts(task.success)
         """Log what touched what at every trace sample only where the task's predicate judges it
         (:func:`~lfd_bench.evaluation.success.judges_contacts`): the log is a Python loop over
