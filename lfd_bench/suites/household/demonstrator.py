@@ -414,7 +414,7 @@ class _Person:
         # The carry: straight up off the support, then one minimum-jerk stroke across (a
         # person walking with it; stopping half-way would double the accelerations).
         self.move(0.3 * action.transfer_s * (carry_h - self.wrist.pos[2]) / 0.2 + 0.05, up)
-        self.move(action.transfer_s, self._jittered(over))
+        self._carry(action, up, over, target)
         # Above the place the person looks again (the object may have shifted in the hand on
         # the way, and the target may have moved) and aims the set-down anew, unless it is no
         # longer in the hand (dropped on the way: the hand just sets down empty).
@@ -452,6 +452,24 @@ class _Person:
             "t_contact_table": self.touchdown if self.touchdown is not None else t_release,
             "target": target.tolist(),
         }
+
+    def _carry(self, action: PickPlace, up: Pose, over: Pose, target: np.ndarray) -> None:
+        """The stroke across from ``up`` to ``over``, by way of the place's ``via`` point if it
+        has one (the object over it at the carry height): a shelf between side panels is
+        reached from its open front; carried straight from the counter, the groceries struck
+        the cupboard's north side panel and were knocked out of the hand. The script's
+        ``transfer_s`` is shared between the legs by their lengths."""
+        if action.place.via is None:
+            self.move(action.transfer_s, self._jittered(over))
+            return
+        v = self.stage.frame(action.place.frame).transform_point(np.array(action.place.via))
+        xy = over.pos[:2] + (v[:2] - target[:2])
+        via = Pose(np.array([xy[0], xy[1], over.pos[2]]), over.quat)
+        d1 = float(np.linalg.norm(via.pos - up.pos))
+        d2 = float(np.linalg.norm(over.pos - via.pos))
+        share = d1 / max(d1 + d2, 1e-9)
+        self.move(max(share * action.transfer_s, 0.3), self._jittered(via))
+        self.move(max((1.0 - share) * action.transfer_s, 0.6), self._jittered(over))
 
     def _in_hand(self, name: str, g: hand.HandGrasp) -> Pose:
         """The held object's pose in the hand, as the set-down is aimed with.

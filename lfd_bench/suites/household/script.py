@@ -13,7 +13,9 @@ demonstration as a list of pick-and-place actions of one hand, each with
   yaw_deg}``: its base's position in that frame (a site of the scene such as the dining
   table's ``place_setting``, or another object, read when the person starts the transfer,
   as a person looks where the saucer now is before putting the cup on it); ``yaw_deg`` is
-  optional (round objects keep theirs);
+  optional (round objects keep theirs); ``via = [x, y, z]`` (optional, same frame): a point
+  the object is carried over first (a shelf between side panels is reached from its open
+  front; its z is ignored, the carry height holds);
 * ``transfer_height`` (m, default 0.15): how high above the higher of pick and place the
   object is carried; ``approach_distance`` (m, default 0.10): length of the final approach;
 * ``grip_height`` (m, optional): where on the object the hand takes it, above its base (a
@@ -46,7 +48,7 @@ from lfd_bench.suites.household.streams import CUTKOSKY, DEMONSTRATOR
 _TOP = {"task", "demonstrator", "version", "demonstrations", "person", "variability", "action"}
 _ACTION = {"object", "grasp", "approach_deg", "place", "transfer_height", "approach_distance",
            "reach_s", "transfer_s", "grip_height"}  # fmt: skip
-_PLACE = {"frame", "pos", "yaw_deg"}
+_PLACE = {"frame", "pos", "yaw_deg", "via"}
 _PERSON = {"rest", "rest_frame", "camera", "camera_target", "transmitter", "robot_park"}
 _VARIABILITY = {"speed", "via_jitter_mm", "tremor_mm"}
 
@@ -60,6 +62,10 @@ class Place:
     frame: str
     pos: tuple[float, float, float]
     yaw_deg: float | None = None
+    via: tuple[float, float, float] | None = None
+    """A point (same frame, m) the held object is carried over on its way to ``pos``: the side
+    a place is open to (a shelf between side panels is reached from its front, not across a
+    panel). None: one straight stroke."""
 
 
 @dataclass(frozen=True)
@@ -159,7 +165,7 @@ def _action(raw: Any, where: str) -> PickPlace:
         raise _fail(where, f"'object' must be a name, got {raw['object']!r}")
     place = raw["place"]
     if not isinstance(place, dict):
-        raise _fail(where, "'place' must be a table {frame, pos, yaw_deg}")
+        raise _fail(where, "'place' must be a table {frame, pos, yaw_deg, via}")
     _unknown(place, _PLACE, f"{where} place")
     if not isinstance(place.get("frame"), str):
         raise _fail(where, "'place' needs a 'frame' (a site or object name)")
@@ -177,6 +183,7 @@ def _action(raw: Any, where: str) -> PickPlace:
             place["frame"],
             _numbers(place.get("pos"), 3, where, "place.pos"),  # type: ignore[arg-type]
             None if yaw is None else float(yaw),
+            _numbers(place["via"], 3, where, "place.via") if "via" in place else None,  # type: ignore[arg-type]
         ),
         transfer_height=_positive(raw, "transfer_height", where, 0.15),
         approach_distance=_positive(raw, "approach_distance", where, 0.10),
