@@ -169,9 +169,14 @@ class Stage:
             return Pose(d.xpos[bid].copy(), d.xquat[bid].copy())
         raise InvalidTaskFileError(f"glove script names frame {name!r}, not in the scene")
 
-    def size(self, name: str) -> tuple[float, float]:
+    def size(self, name: str, heading: float | None = None) -> tuple[float, float]:
         """(radius, height) of an object: the median radial extent of its geoms (a cup's walls,
-        not its handle) and the top of the highest."""
+        not its handle) and the top of the highest.
+
+        ``heading`` (world yaw, rad; None: every direction) is the direction the hand comes in
+        along: a box's extent is then how far its faces reach along it from its centre, the
+        half-width a grasp closing along it spans (its half-diagonal, the all-round extent,
+        made the hand close 15 cm wide on a 6 cm deep box)."""
         m = self.model
         radial, top = [], 0.0
         for g in self.object_geoms[name]:
@@ -181,7 +186,12 @@ class Stage:
                 corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1)
                                     for sz in (-1, 1)]) * size  # fmt: skip
                 pts = pos + corners @ rot.T
-                radial.append(float(np.hypot(pts[:, 0], pts[:, 1]).max()))
+                if heading is None:
+                    radial.append(float(np.hypot(pts[:, 0], pts[:, 1]).max()))
+                else:
+                    body = self.object_pose(name).rotation
+                    local = body.T @ np.array([np.cos(heading), np.sin(heading), 0.0])
+                    radial.append(float(np.abs(pts[:, :2] @ local[:2]).max()))
                 top = max(top, float(pts[:, 2].max()))
             else:
                 half = size[1] if kind != mujoco.mjtGeom.mjGEOM_SPHERE else size[0]
@@ -375,9 +385,9 @@ class _Person:
     def pick_and_place(self, action: PickPlace) -> dict[str, Any]:
         st = self.stage
         obj = st.object_pose(action.object)
-        radius, height = st.size(action.object)
-        g = hand.hand_grasp(action.grasp, round(radius, 4), round(height, 4), action.grip_height)
         heading = np.radians(action.approach_deg)
+        radius, height = st.size(action.object, heading)
+        g = hand.hand_grasp(action.grasp, round(radius, 4), round(height, 4), action.grip_height)
         grasp_frame = Pose(obj.pos.copy(), yaw_quat(heading))
         wrist_grasp = grasp_frame @ g.wrist
         approach = grasp_frame.rotation @ g.approach
