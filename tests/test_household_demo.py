@@ -224,3 +224,56 @@ def test_fingertip_sensors_saturate_and_read_normal_force_only():
     assert out[t < 0.4].max() == 0.0
     assert out[t > 1.0].max() <= sensors.FSR_SATURATION_N[1]
     assert out[t > 1.0].min() > 0.5 * sensors.FSR_SATURATION_N[0]
+
+
+# -- unpacking the groceries ------------------------------------------------------------------
+
+UNPACK = "household/unpack-groceries-v1"
+
+
+@pytest.fixture(scope="module")
+def groceries_scene():
+    from lfd_bench.sim.scene import scene_for
+
+    return scene_for(UNPACK)
+
+
+@pytest.fixture(scope="module")
+def groceries(groceries_scene):
+    # A seed of our own (not the frozen paper seed): about 4 CPU-seconds.
+    return groceries_scene.demonstrator.record(groceries_scene, 11)
+
+
+def test_the_person_unpacks_the_groceries_by_the_tasks_own_criterion(groceries):
+    """Can, box and jar taken out of the tray and stood upright on the shelf, by contact and
+    friction (the carry goes round the cupboard's side panel: straight across it knocked every
+    item out of the hand)."""
+    assert groceries.meta["task_success"], groceries.meta["task_failure"]
+    assert [a["placed"] for a in groceries.meta["truth/actions"]] == [True, True, True]
+
+
+def test_a_box_is_as_wide_as_its_faces_reach_along_the_approach(groceries_scene):
+    from lfd_bench.suites.household.demonstrator import stage_of
+
+    stage = stage_of(groceries_scene)
+    # hh_box: 6 cm deep along its x, 14 cm wide along y; all round, its half-diagonal. Measured
+    # as the box stands now (a demonstration recorded on this scene may have turned it).
+    rot = stage.object_pose("box").rotation
+    yaw = float(np.arctan2(rot[1, 0], rot[0, 0]))
+    for heading in (0.0, np.pi / 2, 1.0):
+        c, s = abs(np.cos(heading - yaw)), abs(np.sin(heading - yaw))
+        assert stage.size("box", heading)[0] == pytest.approx(0.03 * c + 0.07 * s, abs=1e-3)
+    assert stage.size("box", yaw)[0] == pytest.approx(0.03, abs=1e-3)
+    assert stage.size("box")[0] == pytest.approx(np.hypot(0.03, 0.07), abs=1e-3)
+    assert stage.size("can", 0.0)[0] == pytest.approx(0.033, abs=1e-3)
+
+
+def test_a_place_via_point_must_be_three_numbers():
+    import tomllib
+
+    raw = tomllib.loads(script_path(UNPACK).read_text(encoding="utf-8"))
+    script = parse_glove_script(raw, Path("ok.toml"))
+    assert all(a.place.via is not None for a in script.actions)
+    raw["action"][0]["place"]["via"] = [1.0, 2.0]
+    with pytest.raises(InvalidTaskFileError, match="via"):
+        parse_glove_script(raw, Path("bad.toml"))

@@ -174,12 +174,16 @@ class Stage:
         not its handle) and the top of the highest.
 
         ``heading`` (world yaw, rad; None: every direction) is the direction the hand comes in
-        along: a box's extent is then how far its faces reach along it from its centre, the
-        half-width a grasp closing along it spans (its half-diagonal, the all-round extent,
-        made the hand close 15 cm wide on a 6 cm deep box)."""
+        along: the extent of an object that is one box (a grocery box) is then how far its
+        faces reach along it from its centre, the half-width a grasp closing along it spans
+        (its half-diagonal, the all-round extent, made the hand close 15 cm wide on a 6 cm deep
+        box). Round objects built of box segments (a cup's walls) keep their radial extent."""
         m = self.model
         radial, top = [], 0.0
-        for g in self.object_geoms[name]:
+        geoms = self.object_geoms[name]
+        if len(geoms) != 1 or m.geom_type[geoms[0]] != mujoco.mjtGeom.mjGEOM_BOX:
+            heading = None
+        for g in geoms:
             pos, size, kind = m.geom_pos[g], m.geom_size[g], m.geom_type[g]
             rot = quat_to_mat(m.geom_quat[g])
             if kind == mujoco.mjtGeom.mjGEOM_BOX:
