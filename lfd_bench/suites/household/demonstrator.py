@@ -169,19 +169,33 @@ class Stage:
             return Pose(d.xpos[bid].copy(), d.xquat[bid].copy())
         raise InvalidTaskFileError(f"glove script names frame {name!r}, not in the scene")
 
-    def size(self, name: str) -> tuple[float, float]:
+    def size(self, name: str, heading: float | None = None) -> tuple[float, float]:
         """(radius, height) of an object: the median radial extent of its geoms (a cup's walls,
-        not its handle) and the top of the highest."""
+        not its handle) and the top of the highest.
+
+        ``heading`` (world yaw, rad; None: every direction) is the direction the hand comes in
+        along: the extent of an object that is one box (a grocery box) is then how far its
+        faces reach along it from its centre, the half-width a grasp closing along it spans
+        (its half-diagonal, the all-round extent, made the hand close 15 cm wide on a 6 cm deep
+        box). Round objects built of box segments (a cup's walls) keep their radial extent."""
         m = self.model
         radial, top = [], 0.0
-        for g in self.object_geoms[name]:
+        geoms = self.object_geoms[name]
+        if len(geoms) != 1 or m.geom_type[geoms[0]] != mujoco.mjtGeom.mjGEOM_BOX:
+            heading = None
+        for g in geoms:
             pos, size, kind = m.geom_pos[g], m.geom_size[g], m.geom_type[g]
             rot = quat_to_mat(m.geom_quat[g])
             if kind == mujoco.mjtGeom.mjGEOM_BOX:
                 corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1)
                                     for sz in (-1, 1)]) * size  # fmt: skip
                 pts = pos + corners @ rot.T
-                radial.append(float(np.hypot(pts[:, 0], pts[:, 1]).max()))
+                if heading is None:
+                    radial.append(float(np.hypot(pts[:, 0], pts[:, 1]).max()))
+                else:
+                    body = self.object_pose(name).rotation
+                    local = body.T @ np.array([np.cos(heading), np.sin(heading), 0.0])
+                    radial.append(float(np.abs(pts[:, :2] @ local[:2]).max()))
                 top = max(top, float(pts[:, 2].max()))
             else:
                 half = size[1] if kind != mujoco.mjtGeom.mjGEOM_SPHERE else size[0]
@@ -375,9 +389,9 @@ class _Person:
     def pick_and_place(self, action: PickPlace) -> dict[str, Any]:
         st = self.stage
         obj = st.object_pose(action.object)
-        radius, height = st.size(action.object)
-        g = hand.hand_grasp(action.grasp, round(radius, 4), round(height, 4), action.grip_height)
         heading = np.radians(action.approach_deg)
+        radius, height = st.size(action.object, heading)
+        g = hand.hand_grasp(action.grasp, round(radius, 4), round(height, 4), action.grip_height)
         grasp_frame = Pose(obj.pos.copy(), yaw_quat(heading))
         wrist_grasp = grasp_frame @ g.wrist
         approach = grasp_frame.rotation @ g.approach
@@ -414,7 +428,7 @@ class _Person:
         # The carry: straight up off the support, then one minimum-jerk stroke across (a
         # person walking with it; stopping half-way would double the accelerations).
         self.move(0.3 * action.transfer_s * (carry_h - self.wrist.pos[2]) / 0.2 + 0.05, up)
-        self.move(action.transfer_s, self._jittered(over))
+        self._carry(action, up, over, target)
         # Above the place the person looks again (the object may have shifted in the hand on
         # the way, and the target may have moved) and aims the set-down anew, unless it is no
         # longer in the hand (dropped on the way: the hand just sets down empty).
@@ -452,6 +466,24 @@ class _Person:
             "t_contact_table": self.touchdown if self.touchdown is not None else t_release,
             "target": target.tolist(),
         }
+
+    def _carry(self, action: PickPlace, up: Pose, over: Pose, target: np.ndarray) -> None:
+        """The stroke across from ``up`` to ``over``, by way of the place's ``via`` point if it
+        has one (the object over it at the carry height): a shelf between side panels is
+        reached from its open front; carried straight from the counter, the groceries struck
+        the cupboard's north side panel and were knocked out of the hand. The script's
+        ``transfer_s`` is shared between the legs by their lengths."""
+        if action.place.via is None:
+            self.move(action.transfer_s, self._jittered(over))
+            return
+        v = self.stage.frame(action.place.frame).transform_point(np.array(action.place.via))
+        xy = over.pos[:2] + (v[:2] - target[:2])
+        via = Pose(np.array([xy[0], xy[1], over.pos[2]]), over.quat)
+        d1 = float(np.linalg.norm(via.pos - up.pos))
+        d2 = float(np.linalg.norm(over.pos - via.pos))
+        share = d1 / max(d1 + d2, 1e-9)
+        self.move(max(share * action.transfer_s, 0.3), self._jittered(via))
+        self.move(max((1.0 - share) * action.transfer_s, 0.6), self._jittered(over))
 
     def _in_hand(self, name: str, g: hand.HandGrasp) -> Pose:
         """The held object's pose in the hand, as the set-down is aimed with.
