@@ -213,6 +213,23 @@ def tcp_in_palm(robot_name: str) -> Pose:
     return site("palm").inverse() @ site(robot.hand.tcp_site)
 
 
+def site_in_tcp(robot_name: str, name: str) -> Pose:
+    """A hand site's pose (``circle``: the centre of a circular wrap) in the TCP site's frame,
+    for placing a grasp by that site rather than by the TCP."""
+    planner = _arm_planner(robot_name)
+    m = planner.model
+    data = mujoco.MjData(m)
+    mujoco.mj_kinematics(m, data)
+    robot = planner_robot(robot_name)
+    prefix = robot.gripper_prefix(robot.arms[0].name)
+
+    def site(n: str) -> Pose:
+        i = m.site(prefix + n).id
+        return Pose.from_matrix(data.site_xmat[i].reshape(3, 3), data.site_xpos[i])
+
+    return site(robot.hand.tcp_site).inverse() @ site(name)
+
+
 def planner_robot(robot_name: str) -> RobotSpec:
     from lfd_bench.sim.robots import get_robot
 

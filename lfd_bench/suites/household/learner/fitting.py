@@ -11,9 +11,10 @@ from lfd_bench.demo.record import Demonstration
 from lfd_bench.geometry import Pose
 from lfd_bench.sim.placement import fixture_key
 from lfd_bench.suites.household.learner.analysis import MOVED_M
-from lfd_bench.suites.household.learner.arm_model import tcp_in_palm
+from lfd_bench.suites.household.learner.arm_model import site_in_tcp, tcp_in_palm
 from lfd_bench.suites.household.learner.program import PickPlace
 from lfd_bench.suites.household.learner.room_map import _planar, room_map
+from lfd_bench.suites.household.robot import FINGER_RADIUS, PALM_Z, TIP_CLEARANCE, fingertip
 from lfd_bench.tasks import TaskSpec
 
 # ------------------------------------------------------------------------------------------------
@@ -124,6 +125,31 @@ def centred_on_axis(tcp: Pose, approach: np.ndarray) -> Pose:
     return Pose(p, tcp.quat)
 
 
+def centred_circular(tcp: Pose, approach: np.ndarray, robot_name: str) -> Pose:
+    """A circular power grasp from above (in the object's frame, z up its axis) with the hand's
+    ``circle`` site (the centre its three fingers close on) on the object's axis, and the TCP
+    no lower than where the open fingertips clear the support by ``TIP_CLEARANCE``.
+
+    The circular wrap counterpart of :func:`centred_on_axis`. The Barrett's open fingers at 60
+    deg spread stand 5.9 cm from the circle site (inner surfaces), 1.9 cm outside an 8 cm cup's
+    wall; the demonstrated palm was 1.5 cm off the cup's axis and its TCP 8 mm above the cup's
+    foot (seed 303 trial 1: F3's tip landed on the rim, 17.8 weights, the guard stopped the hand
+    7 cm high and the fingers closed on the rim's top: 39 weights on the counter lifting). The
+    height rule is robot.py's ``top_grasp_pose``'s (the grasp tests/test_household_models.py
+    shakes). A grasp from the side is left as mapped (our addition; the paper maps the palm with
+    a fixed transform, §4)."""
+    a = np.asarray(approach, dtype=float)
+    if abs(a[2]) / float(np.linalg.norm(a)) <= CENTRE_VERTICAL_COS:
+        return tcp
+    p = np.asarray(tcp.pos, dtype=float).copy()
+    circle = tcp @ site_in_tcp(robot_name, "circle")
+    p[:2] -= np.asarray(circle.pos, dtype=float)[:2]
+    tcp_along = PALM_Z + float(tcp_in_palm(robot_name).pos[2])
+    tips_below = fingertip(0.0)[1] + FINGER_RADIUS - tcp_along  # open tips past the TCP
+    p[2] = max(float(p[2]), tips_below + TIP_CLEARANCE)
+    return Pose(p, tcp.quat)
+
+
 def actions_from(analysis: Any, task: TaskSpec, skipped: list[str] | None = None
                  ) -> list[PickPlace]:  # fmt: skip
     """One :class:`PickPlace` per analysed action with an object, a mapped grasp and a support
@@ -165,8 +191,10 @@ def actions_from(analysis: Any, task: TaskSpec, skipped: list[str] | None = None
         before = Pose.from_array(np.asarray(a.pose_before if a.pose_before is not None
                                             else a.pose_after, dtype=float))  # fmt: skip
         approach = demo_approach(pre, a, tcp, before)
-        if a.mapped.power and a.mapped.posture == "prismatic":  # (circular: the circle site)
+        if a.mapped.power and a.mapped.posture == "prismatic":
             tcp = centred_on_axis(tcp, approach)
+        elif a.mapped.power and a.mapped.posture == "circular":
+            tcp = centred_circular(tcp, approach, task.robot)
         end = a.t_contact_table or a.interval.t_release
         m = (pre.t >= a.interval.t_grasp) & (pre.t <= end)
         wrist = pre.wrist[m, :3]

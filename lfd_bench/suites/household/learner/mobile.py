@@ -222,27 +222,36 @@ def drive_legs(waypoints: Sequence[np.ndarray], yaw_start: float, yaw_goal: floa
     for choice in product((0.0, np.pi), repeat=len(headings)):
         yaw, cost = float(yaw_start), 0.0
         for h, flip in zip(headings, choice, strict=True):
-            turn = _wrap(h + flip - yaw)
+            turn = _turn(yaw, h + flip)
             cost += abs(turn)
             yaw += turn
-        cost += abs(_wrap(yaw_goal - yaw))
+        cost += abs(_turn(yaw, yaw_goal))
         if cost < best_cost - 1e-9:
             best, best_cost = choice, cost
     legs: list[tuple[str, np.ndarray, np.ndarray]] = []
     yaw = float(yaw_start)
     for (a, b), h, flip in zip(segs, headings, best, strict=True):
-        turn = _wrap(h + flip - yaw)
+        turn = _turn(yaw, h + flip)
         if abs(turn) > 1e-6:
             legs.append(("turn", np.array([*a, yaw]), np.array([*a, yaw + turn])))
             yaw += turn
         legs.append(("straight", np.array([*a, yaw]), np.array([*b, yaw])))
-    turn = _wrap(yaw_goal - yaw)
-    if abs(yaw + turn) > MAX_YAW_RAD:  # the other way round: the yaw joint has a range
-        turn -= np.sign(turn) * 2 * np.pi
+    turn = _turn(yaw, yaw_goal)
     if abs(turn) > 1e-6:
         end = np.asarray(waypoints[-1])
         legs.append(("turn", np.array([*end, yaw]), np.array([*end, yaw + turn])))
     return legs
+
+
+def _turn(yaw: float, heading: float) -> float:
+    """The turn (rad) from ``yaw`` to ``heading``: the short way, or the long way where the
+    short way would leave the yaw beyond :data:`MAX_YAW_RAD` (the yaw servo's range is ±2π; a
+    turn between legs went past it too, not only the final one: seed 303, trial 0, "'drive to
+    counter' takes albert_base_yaw outside its servo range")."""
+    turn = _wrap(heading - yaw)
+    if abs(yaw + turn) > MAX_YAW_RAD:
+        turn -= np.sign(turn) * 2 * np.pi
+    return turn
 
 
 def legs_trajectory(legs: Sequence[tuple[str, np.ndarray, np.ndarray]], limits: DriveLimits
