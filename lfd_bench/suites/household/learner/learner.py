@@ -124,6 +124,7 @@ from lfd_bench.suites.household.learner.trial_planner import (
     SEED_ROT_M,
     TrialPlanner,
 )
+from lfd_bench.suites.household.robot import OBJECT_GRASPS
 from lfd_bench.tasks import TaskSpec
 
 
@@ -143,8 +144,11 @@ class MacroOpsSkill:
             if action.object not in estimates:
                 raise PlanningError(f"{action.object} was not perceived")
             obj = _upright(estimates[action.object])
-            symmetry = ctx.task.object(action.object).yaw_symmetry
-            used = pick(tp, action, obj, symmetry)
+            spec = ctx.task.object(action.object)
+            symmetry = spec.yaw_symmetry
+            model = OBJECT_GRASPS.get(spec.asset)
+            closing = model.closing_yaw if model is not None and symmetry != 0 else None
+            used = pick(tp, action, obj, symmetry, closing)
             place(tp, action, used, symmetry)
         return tp.plan()
 

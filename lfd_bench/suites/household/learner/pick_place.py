@@ -11,6 +11,7 @@ from lfd_bench.geometry import Pose, quat_yaw, yaw_quat
 from lfd_bench.planning.plan import HandSegment
 from lfd_bench.sim.robots import RobotSpec
 from lfd_bench.suites.household.learner import force_rules as rules
+from lfd_bench.suites.household.learner.arm_model import site_in_tcp
 from lfd_bench.suites.household.learner.program import PickPlace
 from lfd_bench.suites.household.learner.trial_planner import BASE_TRIES, TrialPlanner
 
@@ -51,6 +52,12 @@ def pre_posture(robot: RobotSpec, posture: str) -> str:
     return f"{posture}_pre" if f"{posture}_pre" in robot.hand.postures else "open"
 
 
+TURN_SITES = {"circular": "circle"}
+"""The hand site a closing posture's turns are made about (the centre the fingers close on),
+where it is off the tool axis: turned about the TCP, a circular wrap centred on the cup by its
+`circle` site (1.9 cm off the axis) moved 3.2 cm off it and F3 landed on the rim (24.5 weights,
+seed 303)."""
+IDENTITY_QUAT = np.array([1.0, 0.0, 0.0, 0.0])
 HAND_TURNS = {"tripod": 3, "circular": 3}
 """Closing postures of the Barrett-like hand that look the same turned about the approach axis:
 with the spread at 60 deg its three fingers stand 120 deg apart (robot.py's ``SPREAD_TRIPOD``),
@@ -73,22 +80,56 @@ def _turns(n: int) -> list[float]:
     return out
 
 
-def grasp_variants(action: PickPlace, yaw_symmetry: int) -> list[tuple[Pose, np.ndarray]]:
+def _by_closing(action: PickPlace, turns: list[float], closing_yaw: float | None) -> list[float]:
+    """Hand turns about the approach axis, those whose closing direction (the hand's y, F1/F2
+    towards F3) lies nearest ``closing_yaw`` (the object's frame) first; as given without one.
+
+    The three turns of a circular wrap are the same grasp to the hand, not to a cup: its handle
+    must sit in the wide gap between F1 and F2 (robot.py's ``OBJECT_GRASPS``, the object model
+    the camera head recognises it by). The palm mapped from the person's (§4) put F1's tip on
+    the handle's top (seed 303: 16.9 weights approaching, the cup then slipped out and fell);
+    turned by a third, the handle stands in the gap. The mapped grasp's place and height are
+    kept (our addition)."""
+    if closing_yaw is None or len(turns) < 2:
+        return turns
+    want = np.array([np.cos(closing_yaw), np.sin(closing_yaw)])
+
+    def misalignment(roll: float) -> float:
+        y = (action.grasp_in_object @ Pose(np.zeros(3), _about_z(roll))).rotation[:2, 1]
+        return -float(y @ want) / max(float(np.linalg.norm(y)), 1e-9)
+
+    return sorted(turns, key=misalignment)
+
+
+def grasp_variants(
+    action: PickPlace,
+    yaw_symmetry: int,
+    closing_yaw: float | None = None,
+    turn_centre: np.ndarray | None = None,
+) -> list[tuple[Pose, np.ndarray]]:
     """The mapped grasp and the grasps that are the same to the object and the hand: turned
     about a symmetric object's axis, and about the approach axis of a symmetric closing
     posture, the demonstrated one first, then all of them raised a little
     (:data:`GRASP_RAISES_M`). Our addition (the paper maps one grasp): the robot stands where it
     can, not where the person stood, a round cup is the same cup turned, and the robot's palm is
     thicker than the person's, so a hand held level at the person's height can hit the
-    counter. Each comes with its approach direction in the object's frame."""
+    counter. Each comes with its approach direction in the object's frame. ``closing_yaw``: an
+    object model's preferred closing direction (:func:`_by_closing`), for an object that is not
+    round. ``turn_centre``: the point (TCP frame) the hand turns about (:data:`TURN_SITES`);
+    the TCP without one."""
+    c = np.zeros(3) if turn_centre is None else np.array([*np.asarray(turn_centre)[:2], 0.0])
     object_turns = _turns(OBJECT_TURNS if yaw_symmetry == 0 else max(1, yaw_symmetry))
-    hand_turns = _turns(HAND_TURNS.get(action.posture, 1))
+    hand_turns = _by_closing(action, _turns(HAND_TURNS.get(action.posture, 1)), closing_yaw)
     out = []
     for dz in GRASP_RAISES_M:
         for yaw in object_turns:
             for roll in hand_turns:
                 turn_obj = Pose(np.array([0.0, 0.0, dz]), yaw_quat(yaw))
-                turn_hand = Pose(np.zeros(3), _about_z(roll))
+                turn_hand = (
+                    Pose(c, IDENTITY_QUAT)
+                    @ Pose(np.zeros(3), _about_z(roll))
+                    @ Pose(-c, IDENTITY_QUAT)
+                )
                 rel = turn_obj @ action.grasp_in_object @ turn_hand
                 out.append((rel, turn_obj.rotation @ action.approach_in_object))
     return out
@@ -119,13 +160,16 @@ def backed_off(hand: Pose, back: float, up: float) -> Pose:
     return Pose(pos + (0.0, 0.0, max(0.0, up - rise)), hand.quat)
 
 
-def pick(tp: TrialPlanner, action: PickPlace, obj: Pose, yaw_symmetry: int = 1) -> Pose:
+def pick(tp: TrialPlanner, action: PickPlace, obj: Pose, yaw_symmetry: int = 1,
+         closing_yaw: float | None = None) -> Pose:  # fmt: skip
     """Drive to the object's support, pre-shape, approach (guarded), grasp, retract, carry.
     Returns the grasp used (the TCP in the object's frame: one of :func:`grasp_variants`)."""
     support = tp.room.support_under(obj.pos[:2])
     tp.joint_move("tuck", tp.tuck)
     failures = []
-    for rel, approach in grasp_variants(action, yaw_symmetry):
+    site = TURN_SITES.get(action.posture)
+    centre = site_in_tcp(tp.robot.name, site).pos if site is not None else None
+    for rel, approach in grasp_variants(action, yaw_symmetry, closing_yaw, centre):
         grasp = obj @ rel
         a = obj.rotation @ approach
         pre = Pose(grasp.pos - a * pre_grasp_distance(rel, approach), grasp.quat)
