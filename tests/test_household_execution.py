@@ -510,3 +510,60 @@ def test_a_processes_first_reach_plans_as_every_later_one():
     later = tp.reach(base, poses, tp.tuck)
     assert first is not None and later is not None, dict(tp._why)
     assert np.allclose(first, later)
+
+
+def test_a_circular_wrap_from_above_is_centred_by_its_circle_site_and_clears_the_support():
+    """The mapped cup grasp (seed 303: TCP 1.5 cm off the axis, 8 mm above the foot) put F3's
+    tip on the rim; centred, the circle site stands on the axis and the open tips clear the
+    counter. A grasp from the side is left alone."""
+    from lfd_bench.suites.household.learner.arm_model import site_in_tcp
+    from lfd_bench.suites.household.learner.fitting import centred_circular
+    from lfd_bench.suites.household.robot import TIP_CLEARANCE
+
+    down = np.array([0.023, -0.005, 1.0, -0.007]) / np.linalg.norm([0.023, -0.005, 1.0, -0.007])
+    mapped = Pose(np.array([0.001, -0.015, 0.008]), down)
+    grasp = centred_circular(mapped, np.array([0.046, -0.013, -0.999]), "albert")
+    circle = grasp @ site_in_tcp("albert", "circle")
+    assert np.allclose(circle.pos[:2], 0.0, atol=1e-9)
+    assert np.allclose(grasp.quat, mapped.quat)
+    tips_below = 0.194 + 0.010 - 0.19  # open fingertip surface past the TCP (robot.py)
+    assert grasp.pos[2] - tips_below == pytest.approx(TIP_CLEARANCE, abs=1e-3)
+    side = centred_circular(mapped, np.array([1.0, 0.0, 0.0]), "albert")
+    assert np.allclose(side.pos, mapped.pos)
+
+
+def test_a_cups_wrap_turns_about_its_circle_and_puts_the_handle_in_the_wide_gap():
+    """The three turns of a circular wrap keep the circle site where it was (turned about the
+    TCP they moved it 3.2 cm), and with a preferred closing direction the turn nearest it is
+    tried first (the cup's handle, its +x, in the F1-F2 gap: closing along -x)."""
+    from lfd_bench.suites.household.learner.arm_model import site_in_tcp
+    from lfd_bench.suites.household.learner.pick_place import grasp_variants
+    from lfd_bench.suites.household.learner.program import PickPlace
+
+    down = np.array([0.0, 0.0, 1.0, 0.0])  # tool axis down, the hand's y along the cup's +y
+    circle = site_in_tcp("albert", "circle")
+    grasp = Pose(-(Pose(np.zeros(3), down) @ circle).pos * [1, 1, 0] + [0, 0, 0.02], down)
+    action = PickPlace(object="cup", grasp_type="power_sphere", posture="circular",
+                       grasp_in_object=grasp, approach_in_object=np.array([0.0, 0.0, -1.0]),
+                       target="saucer", place_in_support=Pose(np.zeros(3), down),
+                       transfer=np.zeros((0, 4)))  # fmt: skip
+    plain = grasp_variants(action, 1, None, circle.pos)
+    handled = grasp_variants(action, 1, np.pi, circle.pos)
+    assert len(plain) == len(handled) == 6
+    for rel, _ in handled:
+        assert np.allclose((rel @ circle).pos[:2], 0.0, atol=1e-9)
+    assert np.allclose(plain[0][0].rotation[:2, 1], [0.0, 1.0], atol=1e-9)  # as mapped first
+    y = handled[0][0].rotation[:2, 1]
+    assert y @ np.array([-1.0, 0.0]) > 0.85
+
+
+def test_turns_between_drive_legs_keep_the_base_yaw_in_its_servo_range():
+    """Drive after drive the short turns add up: a turn between legs that would take the yaw
+    past the servo's ±2π goes the long way (seed 303: 'drive to counter' outside its range)."""
+    from lfd_bench.suites.household.learner.mobile import MAX_YAW_RAD, drive_legs
+
+    start = 1.4 * np.pi  # the base's yaw, unwrapped, after earlier drives
+    for end in ([1.0, 0.0], [1.0, 0.3], [0.7, -0.7], [0.0, 1.0], [-1.0, 0.2]):
+        legs = drive_legs([np.array([0.0, 0.0]), np.array(end)], start, 0.0)
+        yaws = [p[2] for _, a, b in legs for p in (a, b)]
+        assert max(abs(y) for y in yaws) <= MAX_YAW_RAD + 1e-9, end
