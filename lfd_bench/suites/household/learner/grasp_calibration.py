@@ -63,6 +63,21 @@ SPACING = 0.30
 """Distance between neighbouring objects on the bench (m): the hand is 19 cm long and its
 fingers spread about 18 cm (Garrett 1971), so a grasp never touches the neighbour (at 24 cm, a
 wrap round the bottle set down towards the flask knocked it over: seed 1)."""
+GAP = 0.17
+"""Least clear gap between neighbouring objects' sides (m): what :data:`SPACING` leaves between
+the widest of the small objects (0.30 - 2 x 0.065); a wider object (the platter) is spaced so
+that the same gap remains."""
+PLATTER_FOOT = (0.08, 0.012)
+"""A platter's foot ring (radius, height, m)."""
+PLATTER_WELL_TOP = 0.017
+"""Height of the top of a platter's flat well (m), 5 mm thick."""
+PLATTER_RIM = (0.032, 0.015, 0.029, 0.005, 30)
+"""A platter's rim (radial width, height at its inner and its outer end, thickness, m; number of
+box segments): rising outwards from the well to the edge, so a fingertip hooked under it sits
+in the wedge between its underside and the bench (2.2-2.6 cm clear near the edge), where a
+flat board's edge let it slide out (a flat 32 cm tray, thumb on a lip, index under the board,
+dropped out of the hook at the start of the carry on seed 1: the index's pad slid along the
+board's underside)."""
 SHIFT_M = 0.08
 """Each put-down stands the object this far towards the person (-y) of where it was: away
 from its neighbours."""
@@ -70,9 +85,11 @@ from its neighbours."""
 
 @dataclass(frozen=True)
 class CalibrationObject:
-    """A primitive calibration object: ``shape`` "cylinder" (``size`` = radius, half height) or
-    "box" (half sizes x, y, z); the grasp type it is taken with; its mass (kg) and grip height
-    above its base (m, None: the hand's own for the type, as in a task script)."""
+    """A primitive calibration object: ``shape`` "cylinder" (``size`` = radius, half height),
+    "box" (half sizes x, y, z) or "platter" (radius, half height: a round dish with a foot, a
+    flat well and a rim rising to its edge, :func:`_platter_geoms`); the grasp type it is taken
+    with; its mass (kg) and grip height above its base (m, None: the hand's own for the type, as
+    in a task script)."""
 
     name: str
     grasp: str
@@ -85,12 +102,24 @@ class CalibrationObject:
     def height(self) -> float:
         return 2.0 * self.size[-1]
 
+    @property
+    def radius(self) -> float:
+        """Half its footprint's width along the bench (m)."""
+        return float(self.size[0])
+
 
 CALIBRATION_OBJECTS: tuple[CalibrationObject, ...] = (
     # Two-finger precision (thumb-index): small squat tins pinched across from above (a spice
-    # tin, a pill box): the task's plate is pinched at its rim, a 3 cm span, about as wide.
+    # tin, a pill box), and a wide flat dish taken by its near rim as a person takes a plate (a
+    # melamine serving platter, 32 cm across against the task plate's 26 cm, 0.3 kg against its
+    # 0.4: the thumb on top of the rim, the index hooked under it, the hand's rim hook, the same
+    # two-finger precision pinch, Cutkosky 1989). Without it the only thumb-index samples were
+    # pinches from above, and the plate's hook (index under, fingers down) lay nearer a wrap.
+    # The platter's index pad is aimed 14 mm over the bench (the plate's 18: RIM_UNDER_Z) so it
+    # slides in under the rim before it presses up (at 18 it met the rim on the way in: seed 1).
     CalibrationObject("spice_tin", "thumb_index", "cylinder", (0.018, 0.018), 0.06, 0.024),
     CalibrationObject("pill_box", "thumb_index", "cylinder", (0.022, 0.016), 0.08, 0.020),
+    CalibrationObject("platter", "thumb_index", "platter", (0.16, 0.0155), 0.30, 0.014),
     # Tripod: flat discs taken across their side by thumb, index and middle (a coaster stack,
     # a tin lid), 11-13 cm across against the task saucer's 15 cm.
     CalibrationObject("coaster", "tripod", "cylinder", (0.055, 0.012), 0.12),
@@ -110,12 +139,14 @@ on several objects)."""
 
 PERSON = {
     "rest": [0.0, -0.35, 1.05],
-    "camera": [0.0, 1.6, 2.0],
+    "camera": [0.0, 2.2, 2.4],
     "camera_target": [0.0, 0.0, 0.9],
     "transmitter": [0.0, -0.2, 1.1],
 }
 """The person stands south of the bench (hand at rest in front of the hip), the camera head
-across the bench looking down at it, the tracker's transmitter between person and bench."""
+across the bench looking down at it (far enough back that the bench's ends, 1.2 m out, lie in
+its 60 deg field: at 1.9 m the end objects were at its edge and went unseen, seed 1), the
+tracker's transmitter between person and bench."""
 
 
 def calibration_seed(seed: int) -> int:
@@ -124,9 +155,46 @@ def calibration_seed(seed: int) -> int:
     return int(ss.generate_state(1, dtype=np.uint32)[0])
 
 
-def _x(k: int, n: int) -> float:
-    """Where along the bench (x, m) the k-th of n objects stands."""
-    return (k - (n - 1) / 2) * SPACING
+def _xs(objects: Sequence[CalibrationObject]) -> list[float]:
+    """Where along the bench (x, m) each object stands: :data:`SPACING` apart, further where
+    two neighbours' sides would come closer than :data:`GAP`; centred on the bench."""
+    xs = [0.0]
+    for a, b in zip(objects[:-1], objects[1:], strict=True):
+        xs.append(xs[-1] + max(SPACING, a.radius + b.radius + GAP))
+    mid = 0.5 * (xs[0] + xs[-1])
+    return [x - mid for x in xs]
+
+
+def _platter_geoms(body: mjcf.Element, o: CalibrationObject) -> None:
+    """A round platter's geoms: a foot ring (:data:`PLATTER_FOOT`), a flat well and a rim of
+    box segments rising to its edge (:data:`PLATTER_RIM`), the edge at ``o.size[0]``. The rim's
+    segments outnumber the other geoms, so the demonstrator's size estimate (the median radial
+    extent of an object's geoms) reads the platter's radius, as it reads a plate's."""
+    radius = float(o.size[0])
+    foot_r, foot_h = PLATTER_FOOT
+    width, z_in, z_out, thick, n = PLATTER_RIM
+    kw = {"contype": 3, "conaffinity": 3, "condim": 4, "friction": [0.7, 0.005, 0.0001]}
+    r_in = radius - width
+    body.add("geom", name=f"{o.name}_foot", type="cylinder", size=[foot_r, foot_h / 2],
+             pos=[0, 0, foot_h / 2], mass=0.25 * o.mass, **kw)  # fmt: skip
+    body.add("geom", name=o.name, type="cylinder", size=[r_in + 0.002, 0.0025],
+             pos=[0, 0, PLATTER_WELL_TOP - 0.0025], mass=0.45 * o.mass, **kw)  # fmt: skip
+    slope = float(np.arctan2(z_out - z_in, width))
+    half_len = 0.5 * float(np.hypot(width, z_out - z_in))
+    r_mid, z_mid = r_in + width / 2, 0.5 * (z_in + z_out)
+    half_t = 1.05 * np.pi * r_mid / n  # segments meet round the circle
+    for k in range(n):
+        a = 2 * np.pi * k / n
+        # yaw a about z, then the rim's rise (its +x end up) about the segment's own y
+        yaw = np.array([np.cos(a / 2), 0.0, 0.0, np.sin(a / 2)])
+        rise = np.array([np.cos(-slope / 2), 0.0, np.sin(-slope / 2), 0.0])
+        w1, v1, w2, v2 = yaw[0], yaw[1:], rise[0], rise[1:]
+        quat = [w1 * w2 - v1 @ v2, *(w1 * v2 + w2 * v1 + np.cross(v1, v2))]
+        body.add(
+            "geom", name=f"{o.name}_rim{k}", type="box", size=[half_len, half_t, thick / 2],
+            pos=[r_mid * np.cos(a), r_mid * np.sin(a), z_mid], quat=quat,
+            mass=0.30 * o.mass / n, **kw,
+        )  # fmt: skip
 
 
 def build_model(objects: Sequence[CalibrationObject] = CALIBRATION_OBJECTS) -> mujoco.MjModel:
@@ -140,7 +208,8 @@ def build_model(objects: Sequence[CalibrationObject] = CALIBRATION_OBJECTS) -> m
     arena.option.integrator = "implicitfast"
     arena.option.cone = "elliptic"
     arena.option.impratio = 10
-    half_x = 0.5 * SPACING * len(objects) + 0.1
+    xs = _xs(objects)
+    half_x = xs[-1] + max(objects[-1].radius, SPACING / 2) + 0.1
     arena.worldbody.add(
         "geom", name="bench", type="box", size=[half_x, 0.3, 0.02],
         pos=[0.0, 0.0, BENCH_TOP - 0.02], contype=3, conaffinity=3, condim=4,
@@ -150,12 +219,15 @@ def build_model(objects: Sequence[CalibrationObject] = CALIBRATION_OBJECTS) -> m
         child = mjcf.RootElement(model=o.name)
         body = child.worldbody.add("body", name="body")
         half = o.size[-1]
-        body.add(
-            "geom", name=o.name, type=o.shape, size=list(o.size), pos=[0.0, 0.0, half],
-            mass=o.mass, contype=3, conaffinity=3, condim=4, friction=[0.7, 0.005, 0.0001],
-        )  # fmt: skip
+        if o.shape == "platter":
+            _platter_geoms(body, o)
+        else:
+            body.add(
+                "geom", name=o.name, type=o.shape, size=list(o.size), pos=[0.0, 0.0, half],
+                mass=o.mass, contype=3, conaffinity=3, condim=4, friction=[0.7, 0.005, 0.0001],
+            )  # fmt: skip
         frame = arena.attach(child)
-        frame.pos = [_x(k, len(objects)), 0.0, BENCH_TOP]
+        frame.pos = [xs[k], 0.0, BENCH_TOP]
         frame.add("freejoint")
     human_hand.add_hand(arena, park=demonstrator.PARK)
     return mjcf.Physics.from_mjcf_model(arena).model.ptr
@@ -167,8 +239,7 @@ def _script(objects: Sequence[CalibrationObject]) -> GloveScript:
     from lfd_bench.suites.household.script import parse_glove_script
 
     actions = []
-    for k, o in enumerate(objects):
-        x = _x(k, len(objects))
+    for o, x in zip(objects, _xs(objects), strict=True):
         for r in range(REPETITIONS):
             action = {
                 "object": o.name,
