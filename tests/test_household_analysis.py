@@ -604,6 +604,33 @@ def test_a_calibration_session_classifies_another_sessions_grasps() -> None:
     assert sum(wrong) <= 1, wrong
 
 
+def test_the_platter_is_taken_by_the_rim_hook_and_keeps_its_neighbours_clear() -> None:
+    """The calibration platter reads to the person as a dish wider than a hand's span (its
+    rim's segments set the size estimate), so it is taken by the rim hook, a thumb-index pinch
+    that lets it hang; the session's objects keep :data:`GAP` between their sides, the eight
+    default ones their old places, and a longer row sets the camera back."""
+    import mujoco
+
+    from lfd_bench.suites.household import human_hand
+    from lfd_bench.suites.household.demonstrator import Stage
+    from lfd_bench.suites.household.learner import grasp_calibration as gc
+
+    objs = (gc.CALIBRATION_OBJECTS[0], gc.PLATTER)
+    model = gc.build_model(objs)
+    stage = Stage(model, mujoco.MjData(model), [o.name for o in objs])
+    radius, height = stage.size("platter")
+    assert abs(radius - gc.PLATTER.radius) < 0.005 and 0.025 < height < 0.035, (radius, height)
+    g = human_hand.hand_grasp("thumb_index", round(radius, 4), round(height, 4), 0.014)
+    assert g.hangs and g.fingers == ("thumb", "index")
+    xs = gc._xs(gc.WITH_PLATTER)
+    sides = [b - a - o.radius - p.radius for a, b, o, p in
+             zip(xs, xs[1:], gc.WITH_PLATTER, gc.WITH_PLATTER[1:], strict=False)]  # fmt: skip
+    assert min(sides) >= gc.GAP - 1e-9, sides
+    assert gc._xs(gc.CALIBRATION_OBJECTS) == [(k - 3.5) * gc.SPACING for k in range(8)]
+    assert gc._person(gc.CALIBRATION_OBJECTS) is gc.PERSON
+    assert gc._person(gc.WITH_PLATTER)["camera"][1] > gc.PERSON["camera"][1]
+
+
 def test_recorded_demonstration_is_classified_by_its_calibration() -> None:
     demo = recorded()
     an = analyse(demo)

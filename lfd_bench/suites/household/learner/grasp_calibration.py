@@ -63,6 +63,9 @@ SPACING = 0.30
 """Distance between neighbouring objects on the bench (m): the hand is 19 cm long and its
 fingers spread about 18 cm (Garrett 1971), so a grasp never touches the neighbour (at 24 cm, a
 wrap round the bottle set down towards the flask knocked it over: seed 1)."""
+FIRST_SLOT = -3.5
+"""Where the first object stands, in :data:`SPACING` from the person's midline (to the left):
+eight objects :data:`SPACING` apart then stand centred in front of the person."""
 GAP = 0.17
 """Least clear gap between neighbouring objects' sides (m): what :data:`SPACING` leaves between
 the widest of the small objects (0.30 - 2 x 0.065); a wider object (the platter) is spaced so
@@ -110,16 +113,9 @@ class CalibrationObject:
 
 CALIBRATION_OBJECTS: tuple[CalibrationObject, ...] = (
     # Two-finger precision (thumb-index): small squat tins pinched across from above (a spice
-    # tin, a pill box), and a wide flat dish taken by its near rim as a person takes a plate (a
-    # melamine serving platter, 32 cm across against the task plate's 26 cm, 0.3 kg against its
-    # 0.4: the thumb on top of the rim, the index hooked under it, the hand's rim hook, the same
-    # two-finger precision pinch, Cutkosky 1989). Without it the only thumb-index samples were
-    # pinches from above, and the plate's hook (index under, fingers down) lay nearer a wrap.
-    # The platter's index pad is aimed 14 mm over the bench (the plate's 18: RIM_UNDER_Z) so it
-    # slides in under the rim before it presses up (at 18 it met the rim on the way in: seed 1).
+    # tin, a pill box); a rim hook is :data:`PLATTER` (not in the default session, see there).
     CalibrationObject("spice_tin", "thumb_index", "cylinder", (0.018, 0.018), 0.06, 0.024),
     CalibrationObject("pill_box", "thumb_index", "cylinder", (0.022, 0.016), 0.08, 0.020),
-    CalibrationObject("platter", "thumb_index", "platter", (0.16, 0.0155), 0.30, 0.014),
     # Tripod: flat discs taken across their side by thumb, index and middle (a coaster stack,
     # a tin lid), 11-13 cm across against the task saucer's 15 cm.
     CalibrationObject("coaster", "tripod", "cylinder", (0.055, 0.012), 0.12),
@@ -137,15 +133,35 @@ CALIBRATION_OBJECTS: tuple[CalibrationObject, ...] = (
 protocol asks for each grasp on a few objects (Friedrich et al. 1999 recorded each grasp type
 on several objects)."""
 
+PLATTER = CalibrationObject("platter", "thumb_index", "platter", (0.16, 0.0155), 0.30, 0.014)
+"""A wide flat dish taken by its near rim as a person takes a plate: a melamine serving platter,
+32 cm across against the task plate's 26 cm, 0.3 kg against its 0.4, with a plate-like rim
+(:data:`PLATTER_RIM`); the thumb on top of the rim, the index hooked under it (the hand's rim
+hook, a two-finger precision pinch, Cutkosky 1989). Its index pad is aimed 14 mm over the bench
+(a plate's 18: RIM_UNDER_Z). Held and carried like the plate (seed 1 alone: 40 deg of sag,
+thumb 25-60 N, index 16-27 N).
+
+Not in :data:`CALIBRATION_OBJECTS` yet: segmentation (:func:`.segmentation.segment`) looks for
+a grasp's closing motion where the summed flexion rate is positive, and a rim hook closes with
+the thumb and index EXTENDING (flexion rate -1 to -2.6 rad/s at the grasp), so its grasp is
+found at the set-down or not at all and gave a sample on 1 of seeds 1-10 (7). With it in
+the session the eight small objects' later draws change and the wraps lost both samples on 2
+seeds (1, 6: glass and can then read power_sphere); lay-table grasp accuracy on seeds 1-10
+went 30/40 -> 29/40, unpack-groceries 29/30 -> 26/30. Where it was a sample (seed 7; seed 2 in
+a centred layout) the plate WAS recognised as thumb_index. :data:`WITH_PLATTER` is the session
+with it, for when segmentation finds a rim hook's grasp."""
+WITH_PLATTER: tuple[CalibrationObject, ...] = (*CALIBRATION_OBJECTS, PLATTER)
+"""The calibration objects and :data:`PLATTER` last, at the bench's far end (the others keep
+their places)."""
+
 PERSON = {
     "rest": [0.0, -0.35, 1.05],
-    "camera": [0.0, 2.2, 2.4],
+    "camera": [0.0, 1.6, 2.0],
     "camera_target": [0.0, 0.0, 0.9],
     "transmitter": [0.0, -0.2, 1.1],
 }
 """The person stands south of the bench (hand at rest in front of the hip), the camera head
-across the bench looking down at it (far enough back that the bench's ends, 1.2 m out, lie in
-its 60 deg field: at 1.9 m the end objects were at its edge and went unseen, seed 1), the
+across the bench looking down at it (:func:`_person` sets it back for a longer bench), the
 tracker's transmitter between person and bench."""
 
 
@@ -155,14 +171,31 @@ def calibration_seed(seed: int) -> int:
     return int(ss.generate_state(1, dtype=np.uint32)[0])
 
 
-def _xs(objects: Sequence[CalibrationObject]) -> list[float]:
-    """Where along the bench (x, m) each object stands: :data:`SPACING` apart, further where
-    two neighbours' sides would come closer than :data:`GAP`; centred on the bench."""
-    xs = [0.0]
-    for a, b in zip(objects[:-1], objects[1:], strict=True):
-        xs.append(xs[-1] + max(SPACING, a.radius + b.radius + GAP))
+CAMERA_SPAN_M = 2.1
+"""The longest row of objects (first to last, m) the camera of :data:`PERSON` sees whole: in its
+60 deg field from 1.9 m an object 1.1 m out lies at the field's edge (seed 1: unseen)."""
+
+
+def _person(objects: Sequence[CalibrationObject]) -> dict[str, list[float]]:
+    """The person of the session: :data:`PERSON`, with the camera head set back (2.7 m from the
+    bench's middle) where the objects stand in a row longer than :data:`CAMERA_SPAN_M`."""
+    xs = _xs(objects)
+    if xs[-1] - xs[0] <= CAMERA_SPAN_M + 1e-9:
+        return PERSON
     mid = 0.5 * (xs[0] + xs[-1])
-    return [x - mid for x in xs]
+    return {**PERSON, "camera": [mid, 2.2, 2.4], "camera_target": [mid, 0.0, 0.9]}
+
+
+def _xs(objects: Sequence[CalibrationObject]) -> list[float]:
+    """Where along the bench (x, m) each object stands: the first at :data:`FIRST_SLOT`, then
+    :data:`SPACING` apart, further where two neighbours' sides would come closer than
+    :data:`GAP` (eight small objects stand where they always did, to the bit)."""
+    first = FIRST_SLOT
+    xs, surplus = [first * SPACING], 0.0
+    for k, (a, b) in enumerate(zip(objects[:-1], objects[1:], strict=True), start=1):
+        surplus += max(0.0, a.radius + b.radius + GAP - SPACING)
+        xs.append((k + first) * SPACING + surplus)
+    return xs
 
 
 def _platter_geoms(body: mjcf.Element, o: CalibrationObject) -> None:
@@ -209,10 +242,11 @@ def build_model(objects: Sequence[CalibrationObject] = CALIBRATION_OBJECTS) -> m
     arena.option.cone = "elliptic"
     arena.option.impratio = 10
     xs = _xs(objects)
-    half_x = xs[-1] + max(objects[-1].radius, SPACING / 2) + 0.1
+    lo = xs[0] - max(objects[0].radius, SPACING / 2) - 0.1
+    hi = xs[-1] + max(objects[-1].radius, SPACING / 2) + 0.1
     arena.worldbody.add(
-        "geom", name="bench", type="box", size=[half_x, 0.3, 0.02],
-        pos=[0.0, 0.0, BENCH_TOP - 0.02], contype=3, conaffinity=3, condim=4,
+        "geom", name="bench", type="box", size=[0.5 * (hi - lo), 0.3, 0.02],
+        pos=[0.5 * (hi + lo), 0.0, BENCH_TOP - 0.02], contype=3, conaffinity=3, condim=4,
         friction=[0.8, 0.005, 0.0001],
     )  # fmt: skip
     for k, o in enumerate(objects):
@@ -258,7 +292,7 @@ def _script(objects: Sequence[CalibrationObject]) -> GloveScript:
         "demonstrator": "glove-human",
         "version": 1,
         "demonstrations": 1,
-        "person": PERSON,
+        "person": _person(objects),
         "variability": {"speed": [0.9, 1.1], "via_jitter_mm": 4.0, "tremor_mm": 0.5},
         "action": actions,
     }
