@@ -12,14 +12,16 @@ Ours, on the preprocessed force clock (:mod:`.preprocess`):
    both counted from the pads' noise floor (:func:`force_floor`): a threshold with
    hysteresis, so sensor noise around one level does not chatter. Contacts apart by less than
    :data:`MERGE_S` are one.
-2. Each contact is fused with the finger motion. Closing and opening motions are peaks of the
-   flexion speed (:func:`finger_speed`) while the summed flexion rate (:func:`closure_rate`)
-   is positive or negative. The grasp instant is where the closing motion that builds the grip
-   (the largest force rise across it, of those around the onset and during the contact) comes
-   to rest: its velocity minimum (the acceleration's sign change) or where its speed has died
-   to a tenth of the peak. The release instant is where the opening motion starts after which
-   the contact has ended. A contact without a closing motion (a knock, a sensor blip) is no
-   grasp and is dropped; a release without an opening motion keeps its force crossing.
+2. Each contact is fused with the finger motion. Finger motions are peaks of the flexion
+   speed (:func:`finger_speed`); opening motions those while the summed flexion rate
+   (:func:`closure_rate`) is negative. The grasp instant is where the first finger motion that
+   builds the grip (a force rise across it of at least :data:`GRIP_SHARE` of the largest, of
+   those around the onset and during the contact; flexing or not: a rim hook takes hold with
+   thumb and index extending) comes to rest: its velocity minimum (the acceleration's sign
+   change) or where its speed has died to a tenth of the peak. The release instant is where
+   the opening motion starts after which the contact has ended. A contact without a motion
+   that builds the grip (a knock, a sensor blip) is no grasp and is dropped; a release without
+   an opening motion keeps its force crossing.
 
 :func:`segmentation_accuracy` scores found intervals against the demonstration's truth
 (``meta["truth/actions"]``) with a stated tolerance (:data:`TOL_S`).
@@ -199,9 +201,14 @@ def _rest_after(s: np.ndarray, t: np.ndarray, peak: int, floor: float) -> int | 
     return peak + min(found) if found else None
 
 
+GRIP_SHARE = 0.5
+"""A finger motion builds the grip when the summed force rises across it by at least this share
+of the largest rise in the contact: the first such is the grasp (a set-down's grip response or
+a regrip later in the hold raises the force too, sometimes more)."""
+
+
 def _grasp_instant(
     s: np.ndarray,
-    c: np.ndarray,
     f: np.ndarray,
     t: np.ndarray,
     on: int,
@@ -209,32 +216,37 @@ def _grasp_instant(
     peak_min: float,
     floor: float,
 ) -> int | None:
-    """Where the closing motion that builds the grip comes to rest, or None without one.
+    """Where the finger motion that builds the grip comes to rest, or None without one.
 
-    Closing motions (speed peaks while the flexion rate is positive) from
+    Finger motions (speed peaks, §3's minima of finger-joint velocity between them) from
     :data:`SEARCH_BEFORE_S` before the onset to :data:`CONTACT_LAG_S` after it, and later ones
     while the contact lasts (the fingertips may brush the object during the reach's
-    pre-shaping before the hand closes on it): the grasp is the one across which the summed
-    force rises most."""
+    pre-shaping before the hand closes on it): the grasp is the first across which the summed
+    force rises by :data:`GRIP_SHARE` of the most any does. Not only flexing motions: a rim
+    hook closes with the thumb and index extending (their summed flexion rate is -1 to -2.6
+    rad/s as they take hold), and a flexing-only search found the plate's grasp at its
+    set-down, 5.7 s late."""
     lo = int(np.searchsorted(t, t[on] - SEARCH_BEFORE_S))
     hi = max(int(np.searchsorted(t, t[on] + CONTACT_LAG_S)), off)
     if hi <= lo + 2:
         return None
-    closing = np.where(c[lo:hi] > 0, s[lo:hi], 0.0)
+    moving = s[lo:hi]
     sep = int(round(PEAK_SEPARATION_S * (len(t) - 1) / (t[-1] - t[0])))
-    peaks = [
-        lo + int(i) for i in _local_maxima(closing, sep) if closing[i] >= peak_min
-    ]  # fmt: skip
-    best, rise_best = None, -np.inf
+    peaks = sorted(lo + int(i) for i in _local_maxima(moving, sep) if moving[i] >= peak_min)
+    rises: list[tuple[int, float]] = []
     for peak in peaks:
         rest = _rest_after(s, t, peak, floor)
         if rest is None or rest >= off:
             continue
         before = f[max(0, int(np.searchsorted(t, t[peak] - SEARCH_BEFORE_S / 2)))]
         after = f[min(len(f) - 1, int(np.searchsorted(t, t[rest] + MERGE_S)))]
-        if after - before > rise_best:
-            best, rise_best = rest, after - before
-    return best
+        rises.append((rest, float(after - before)))
+    if not rises:
+        return None
+    top = max(r for _, r in rises)
+    if top <= 0:
+        return None
+    return next(rest for rest, r in rises if r >= GRIP_SHARE * top)
 
 
 def _local_maxima(x: np.ndarray, sep: int) -> np.ndarray:
@@ -322,7 +334,7 @@ def segment(pre: Preprocessed, where: str = "demonstration") -> list[GraspInterv
     peak_min = max(MIN_PEAK_RAD_S, NOISE_FACTOR * floor)
     out: list[GraspInterval] = []
     for on, off in found:
-        g = _grasp_instant(s, c, fsum, t, on, off, peak_min, floor)
+        g = _grasp_instant(s, fsum, t, on, off, peak_min, floor)
         if g is None:
             continue  # no closing motion, or a contact over before the hand closed: no grasp
         r = _release_instant(s, c, pre.forces.sum(axis=1), t, g, off, peak_min, floor)
