@@ -196,38 +196,38 @@ def ik_seeds(robot_name: str) -> tuple[np.ndarray, ...]:
 
 
 @cache
-def tcp_in_palm(robot_name: str) -> Pose:
-    """The TCP site's pose in the palm site's frame (power grasps are mapped palm to palm, §4;
-    the IK moves the TCP)."""
+def _hand_sites(robot_name: str) -> dict[str, Pose]:
+    """Every site of the first arm's hand (unprefixed names), posed with the arm at its
+    model's zero: what relative site poses are read from."""
     planner = _arm_planner(robot_name)
     m = planner.model
     data = mujoco.MjData(m)
     mujoco.mj_kinematics(m, data)
     robot = planner_robot(robot_name)
     prefix = robot.gripper_prefix(robot.arms[0].name)
+    out = {}
+    for i in range(m.nsite):
+        name = m.site(i).name
+        if name.startswith(prefix):
+            out[name[len(prefix) :]] = Pose.from_matrix(
+                data.site_xmat[i].reshape(3, 3), data.site_xpos[i]
+            )
+    return out
 
-    def site(name: str) -> Pose:
-        i = m.site(prefix + name).id
-        return Pose.from_matrix(data.site_xmat[i].reshape(3, 3), data.site_xpos[i])
 
-    return site("palm").inverse() @ site(robot.hand.tcp_site)
+@cache
+def tcp_in_palm(robot_name: str) -> Pose:
+    """The TCP site's pose in the palm site's frame (power grasps are mapped palm to palm, §4;
+    the IK moves the TCP)."""
+    sites = _hand_sites(robot_name)
+    return sites["palm"].inverse() @ sites[planner_robot(robot_name).hand.tcp_site]
 
 
 def site_in_tcp(robot_name: str, name: str) -> Pose:
     """A hand site's pose (``circle``: the centre of a circular wrap) in the TCP site's frame,
     for placing a grasp by that site rather than by the TCP."""
-    planner = _arm_planner(robot_name)
-    m = planner.model
-    data = mujoco.MjData(m)
-    mujoco.mj_kinematics(m, data)
-    robot = planner_robot(robot_name)
-    prefix = robot.gripper_prefix(robot.arms[0].name)
-
-    def site(n: str) -> Pose:
-        i = m.site(prefix + n).id
-        return Pose.from_matrix(data.site_xmat[i].reshape(3, 3), data.site_xpos[i])
-
-    return site(robot.hand.tcp_site).inverse() @ site(name)
+    sites = _hand_sites(robot_name)
+    return sites[planner_robot(robot_name).hand.tcp_site].inverse() @ sites[name]
 
 
 def planner_robot(robot_name: str) -> RobotSpec:
