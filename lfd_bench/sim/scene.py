@@ -619,10 +619,10 @@ class Scene:
         """Command a named posture of an arm's hand (``open``, ``closed``, a pre-shape)."""
         hand = self.robot.hand
         self.data.ctrl[self.hand_acts[arm]] = hand.posture(posture)
-        acts = self.hand_acts[arm]
-        self.model.actuator_forcerange[acts] = hand.force_limits(
-            posture, self._hand_forcerange[arm]
-        )
+        if hand.posture_force_limits:  # a hand without them keeps whatever its model says now
+            self.model.actuator_forcerange[self.hand_acts[arm]] = hand.force_limits(
+                posture, self._hand_forcerange[arm]
+            )
 
     def particle_names(self, obj: str) -> list[str]:
         return self.task.object(obj).instances
