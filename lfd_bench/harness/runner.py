@@ -60,6 +60,9 @@ def _stop_workers(pool: ProcessPoolExecutor) -> None:
     end them, so this terminates the processes the executor keeps in ``_processes``.
     """
     processes = list((getattr(pool, "_processes", None) or {}).values())
+    # Held before the first shutdown: shutdown(wait=False) forgets it, and a later
+    # shutdown(wait=True) then has nothing to wait for.
+    manager = getattr(pool, "_executor_manager_thread", None)
     for p in processes:
         if p.is_alive():
             p.terminate()
@@ -71,6 +74,8 @@ def _stop_workers(pool: ProcessPoolExecutor) -> None:
             p.join(STOP_GRACE_S)
     # With its workers gone the executor's manager thread fails their running futures and ends;
     # wait for it, so every future is done when the pool is left (not a moment later).
+    if manager is not None:
+        manager.join(STOP_GRACE_S)
     pool.shutdown(wait=True)
 
 
