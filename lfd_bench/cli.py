@@ -551,17 +551,20 @@ def _sha256(path: Path) -> str:
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    import dataclasses
 
     from lfd_bench.harness.media import write_trial_plots, write_video
     from lfd_bench.harness.pipeline import (
-        Prepared,
         make_summary,
         prepare_task,
         summary_rows,
         trial_specs,
     )
-    from lfd_bench.harness.policy import load_policy, policy_label
+    from lfd_bench.harness.policy import (
+        load_policy,
+        policy_label,
+        policy_trial_specs,
+        prepared_for_policy,
+    )
     from lfd_bench.harness.report import write_report
     from lfd_bench.harness.runner import run_trials
     from lfd_bench.harness.store import TrialStore
@@ -593,14 +596,14 @@ def _cmd_run(args: argparse.Namespace) -> int:
         "skill_sha256": _sha256(args.skill) if args.skill else None,
     }
     store = TrialStore(args.out, config, args.resume)
-    if args.policy:
-        # A policy learns nothing here: no demonstration, no skill; it drives the env.
-        prepared = Prepared(task, [], {name: {}})
+    if args.policy:  # no demonstration, no skill: the policy drives the env
+        prepared = prepared_for_policy(task, args.policy)
+        specs = policy_trial_specs(
+            task, args.policy, args.trials, args.seed, args.perception, args.position_noise
+        )
     else:
         prepared = prepare_task(task, [name], args.seed, args.out, args.skill, args.resume)
-    specs = trial_specs(prepared, args.trials, args.seed, args.perception, args.position_noise)
-    if args.policy:
-        specs = [dataclasses.replace(s, policy=args.policy) for s in specs]
+        specs = trial_specs(prepared, args.trials, args.seed, args.perception, args.position_noise)
     results = run_trials(
         specs,
         store,

@@ -146,13 +146,12 @@ def demo_episodes(run: RunFolder) -> list[Episode]:
 def _specs(run: RunFolder) -> list[tuple[TrialSpec, TrialResult]]:
     """The recorded trials' specs, rebuilt as the run built them (demos and skills reused)."""
     from lfd_bench.harness.pipeline import (
-        Prepared,
         fit_libraries,
         prepare_task,
         safe_name,
         trial_specs,
     )
-    from lfd_bench.harness.policy import POLICY_PREFIX
+    from lfd_bench.harness.policy import POLICY_PREFIX, policy_trial_specs
     from lfd_bench.learners.base import fits_library, get_learner
     from lfd_bench.suites import load
     from lfd_bench.tasks import get_task
@@ -198,8 +197,8 @@ def _specs(run: RunFolder) -> list[tuple[TrialSpec, TrialResult]]:
             )  # fmt: skip
             specs = trial_specs(prepared, count, run.seed, perception, noise)
         for label in sorted({r.learner for r in records if r.learner.startswith(POLICY_PREFIX)}):
-            base = trial_specs(Prepared(task, [], {label: {}}), count, run.seed, perception, noise)
-            specs += [dataclasses.replace(s, policy=label[len(POLICY_PREFIX) :]) for s in base]
+            target = label[len(POLICY_PREFIX) :]
+            specs += policy_trial_specs(task, target, count, run.seed, perception, noise)
         index = {(s.learner, s.trial): s for s in specs}
         for r in sorted(records, key=lambda r: (r.learner, r.trial)):
             spec = index[(r.learner, r.trial)]

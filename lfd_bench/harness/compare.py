@@ -352,6 +352,7 @@ def compare_learners(
     for t in tasks:
         skills: dict[str, dict[str, Any]] = {}
         unfit: dict[str, str] = {}
+        reports: dict[str, Any] = {}
         for name in learners:
             v = verdicts[(t.id, name)]
             if not v.runs:
@@ -370,8 +371,9 @@ def compare_learners(
                 continue
             skills.update(p.skills)
             unfit.update(p.unfit)
+            reports.update(p.fit_reports)
         used = {n: lib for n, lib in libraries.items() if n in skills}
-        prepared.append(Prepared(t, demos[t.id], skills, used, unfit))
+        prepared.append(Prepared(t, demos[t.id], skills, used, unfit, reports))
     specs = [
         s
         for p in prepared

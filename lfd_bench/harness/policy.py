@@ -17,18 +17,31 @@ non-finite values, fails that trial with the reason recorded; nothing else is lo
 
 from __future__ import annotations
 
+import dataclasses
 import importlib
 import time
 from collections.abc import Callable
 from functools import cache
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from lfd_bench.exceptions import InvalidArgumentError
 from lfd_bench.harness.results import TrialResult
 
-__all__ = ["POLICY_PREFIX", "load_policy", "policy_label", "run_policy_trial"]
+if TYPE_CHECKING:
+    from lfd_bench.harness.pipeline import Prepared
+    from lfd_bench.harness.trial import TrialSpec
+    from lfd_bench.tasks import TaskSpec
+
+__all__ = [
+    "POLICY_PREFIX",
+    "load_policy",
+    "policy_label",
+    "policy_trial_specs",
+    "prepared_for_policy",
+    "run_policy_trial",
+]
 
 POLICY_PREFIX = "policy:"
 """Records of a policy's trials carry ``policy:<module>:<callable>`` as their learner."""
@@ -36,6 +49,30 @@ POLICY_PREFIX = "policy:"
 
 def policy_label(target: str) -> str:
     return POLICY_PREFIX + target
+
+
+def prepared_for_policy(task: TaskSpec, target: str) -> Prepared:
+    """A policy learns nothing: no demonstration, no skill; its one "learner" is its label."""
+    from lfd_bench.harness.pipeline import Prepared
+
+    return Prepared(task, [], {policy_label(target): {}})
+
+
+def policy_trial_specs(
+    task: TaskSpec,
+    target: str,
+    trials: int,
+    master_seed: int,
+    perception: str | None,
+    position_noise: float = 0.0,
+) -> list[TrialSpec]:
+    """The policy's trials: the same trial seeds, placements and perception a learner gets."""
+    from lfd_bench.harness.pipeline import trial_specs
+
+    specs = trial_specs(
+        prepared_for_policy(task, target), trials, master_seed, perception, position_noise
+    )
+    return [dataclasses.replace(s, policy=target) for s in specs]
 
 
 @cache
