@@ -57,10 +57,6 @@ class FitReport:
     notes: tuple[str, ...] = ()
     files: tuple[str, ...] = ()
 
-    def to_dict(self) -> dict[str, Any]:
-        return {"metrics": dict(self.metrics), "notes": list(self.notes),
-                "files": list(self.files)}  # fmt: skip
-
 
 @dataclass(frozen=True)
 class Prepared:
