@@ -288,10 +288,21 @@ class Drive:
 
 
 def plan_drive(
-    start: Sequence[float], goal: Sequence[float], space: FreeSpace, limits: DriveLimits
+    start: Sequence[float],
+    goal: Sequence[float],
+    space: FreeSpace,
+    limits: DriveLimits,
+    head_on_m: float = 0.0,
 ) -> Drive:
     """A drivable, collision-free base trajectory from ``start`` to ``goal`` (x, y, yaw, map
-    frame): straight if the way is clear, else round the obstacles (:func:`grid_path`)."""
+    frame): straight if the way is clear, else round the obstacles (:func:`grid_path`).
+
+    ``head_on_m``: the drive leaves ``start`` straight back (or ahead) along its heading by this
+    much and comes into ``goal`` straight along the goal's heading over the last this much, so
+    the base turns in place only out there, not beside the furniture: the tucked arm reaches
+    past the platform's footprint, and a turn in place beside a wall swept the fingers into it
+    (seed 4242: "the robot would touch albert/hand/f1_dist-walls"). A point out there that is
+    not clear is left out."""
     start, goal = np.asarray(start, dtype=float), np.asarray(goal, dtype=float)
     for name, p in (("start", start), ("goal", goal)):
         gap = float(space.clearance_at(p[:2])[0])
@@ -300,10 +311,21 @@ def plan_drive(
                 f"base {name} {np.round(p, 2).tolist()} is {gap * 100:.1f} cm from an obstacle, "
                 f"closer than the drive's {space.clearance * 100:.0f} cm clearance"
             )
-    if space.segment_free(start[:2], goal[:2]):
-        waypoints = [start[:2], goal[:2]]
+    head: list[np.ndarray] = [start[:2]]
+    tail: list[np.ndarray] = [goal[:2]]
+    if head_on_m > 0:
+        out_of = _straight_out(space, start, head_on_m, goal[:2])
+        into = _straight_out(space, goal, head_on_m, start[:2])
+        if out_of is not None:
+            head.append(out_of)
+        if into is not None:
+            tail.insert(0, into)
+    a, b = head[-1], tail[0]
+    if space.segment_free(a, b):
+        middle = [a, b]
     else:
-        waypoints = grid_path(space, start[:2], goal[:2])
+        middle = grid_path(space, a, b)
+    waypoints = [*head[:-1], *middle, *tail[1:]]
     legs = drive_legs(waypoints, start[2], goal[2])
     t, poses = legs_trajectory(legs, limits)
     if len(t) == 0:
@@ -311,6 +333,19 @@ def plan_drive(
     distance = float(sum(np.linalg.norm(b[:2] - a[:2]) for k, a, b in legs if k == "straight"))
     rotation = float(sum(abs(b[2] - a[2]) for k, a, b in legs if k == "turn"))
     return Drive(t, poses, distance, rotation, tuple(waypoints))
+
+
+def _straight_out(space: FreeSpace, pose: np.ndarray, distance: float, towards: np.ndarray
+                  ) -> np.ndarray | None:  # fmt: skip
+    """The point ``distance`` from ``pose`` along its heading axis, ahead or behind, whichever
+    is nearer ``towards``, if the straight way to it is clear; None otherwise."""
+    axis = np.array([np.cos(pose[2]), np.sin(pose[2])])
+    options = sorted((pose[:2] + sign * distance * axis for sign in (1.0, -1.0)),
+                     key=lambda p: float(np.linalg.norm(p - towards)))  # fmt: skip
+    for p in options:
+        if space.segment_free(pose[:2], p):
+            return p
+    return None
 
 
 def sideways_speed(t: np.ndarray, poses: np.ndarray) -> np.ndarray:

@@ -14,6 +14,7 @@ from lfd_bench.suites.household.learner import force_rules as rules
 from lfd_bench.suites.household.learner.arm_model import site_in_tcp
 from lfd_bench.suites.household.learner.program import PickPlace
 from lfd_bench.suites.household.learner.trial_planner import BASE_TRIES, TrialPlanner
+from lfd_bench.suites.household.robot import RIM_SLIDE, rim_grasp_pose
 
 PRE_GRASP_M = 0.12
 """How far back along the approach the hand is pre-shaped before the guarded approach: the
@@ -135,6 +136,36 @@ def grasp_variants(
     return out
 
 
+RIM_ABOVE_M = 0.08
+"""A rim pinch's hand comes down beside the edge from this high (m) over where it slides in."""
+RIM_LIFT_M = 0.001
+"""How far (m) a rim pinch's fingertips are raised off where they came down before sliding in
+under the rim: the rim pose leaves them 0.3 mm over the support, and a saucer's edge stands
+about 2.7 mm above their tops (assets/objects/hh_saucer.xml)."""
+
+
+def rim_variants(action: PickPlace, posture: str, tip_radius: float, yaw_symmetry: int,
+                 flange_in_tcp: Pose) -> list[tuple[Pose, np.ndarray]]:  # fmt: skip
+    """A precision grasp of a flat round object (a plate, a saucer) as the robot's rim pinch
+    (:func:`~lfd_bench.suites.household.robot.rim_grasp_pose`): where on the rim comes from the
+    demonstration (the mapped grasp centre's bearing from the object's axis, §4: a precision
+    grasp is placed relative to G), how the three fingers hold a rim from the hand's model: F1
+    and F2 under it, F3 on top, the hand tilted. The person's thumb-on-top, index-under hook of a
+    plate lying flat, mapped finger for finger, put the Barrett fingertips on the counter beside
+    the rim, and the plate was never lifted (seed 4242). Each variant's approach (object frame)
+    is the slide in, horizontal towards the axis; turned like :func:`grasp_variants` for a
+    round object."""
+    g = np.asarray(action.grasp_in_object.pos, dtype=float)
+    bearing = float(np.arctan2(g[1], g[0]))
+    tcp_in_flange = flange_in_tcp.inverse()
+    out = []
+    for turn in _turns(OBJECT_TURNS if yaw_symmetry == 0 else max(1, yaw_symmetry)):
+        inward = bearing + turn + np.pi  # from the hand towards the axis
+        flange = rim_grasp_pose(posture, np.zeros(3), inward, tip_radius)
+        out.append((flange @ tcp_in_flange, np.array([np.cos(inward), np.sin(inward), 0.0])))
+    return out
+
+
 def _about_z(angle: float) -> np.ndarray:
     return yaw_quat(angle)
 
@@ -161,42 +192,71 @@ def backed_off(hand: Pose, back: float, up: float) -> Pose:
 
 
 def pick(tp: TrialPlanner, action: PickPlace, obj: Pose, yaw_symmetry: int = 1,
-         closing_yaw: float | None = None) -> Pose:  # fmt: skip
+         closing_yaw: float | None = None, rim_radius: float | None = None) -> Pose:  # fmt: skip
     """Drive to the object's support, pre-shape, approach (guarded), grasp, retract, carry.
-    Returns the grasp used (the TCP in the object's frame: one of :func:`grasp_variants`)."""
+    Returns the grasp used (the TCP in the object's frame: one of :func:`grasp_variants`, or of
+    :func:`rim_variants` for a precision grasp of an object pinched at its rim, ``rim_radius``
+    being the fingertips' radius there: the hand then comes down beside the edge and slides
+    in, both guarded)."""
     support = tp.room.support_under(obj.pos[:2])
     tp.joint_move("tuck", tp.tuck)
     failures = []
-    site = TURN_SITES.get(action.posture)
-    centre = site_in_tcp(tp.robot.name, site).pos if site is not None else None
-    for rel, approach in grasp_variants(action, yaw_symmetry, closing_yaw, centre):
+    rim = rim_radius is not None and action.posture in ("precision", "tripod")
+    posture = action.posture
+    if rim:
+        flange = site_in_tcp(tp.robot.name, "ft")
+        variants = rim_variants(action, posture, float(rim_radius), yaw_symmetry, flange)
+    else:
+        site = TURN_SITES.get(action.posture)
+        centre = site_in_tcp(tp.robot.name, site).pos if site is not None else None
+        variants = grasp_variants(action, yaw_symmetry, closing_yaw, centre)
+    for rel, approach in variants:
         grasp = obj @ rel
         a = obj.rotation @ approach
-        pre = Pose(grasp.pos - a * pre_grasp_distance(rel, approach), grasp.quat)
-        lift = backed_off(grasp, LIFT_BACK_M, LIFT_UP_M)
+        if rim:
+            beside = Pose(grasp.pos - a * RIM_SLIDE, grasp.quat)
+            pre = Pose(beside.pos + (0.0, 0.0, RIM_ABOVE_M), grasp.quat)
+            lift = Pose(grasp.pos + (0.0, 0.0, LIFT_UP_M), grasp.quat)
+            poses: tuple[Pose, ...] = (pre, beside, grasp, lift)
+        else:
+            pre = Pose(grasp.pos - a * pre_grasp_distance(rel, approach), grasp.quat)
+            lift = backed_off(grasp, LIFT_BACK_M, LIFT_UP_M)
+            poses = (pre, grasp, lift)
         try:
-            base, (q_pre, _q_grasp, _q_lift) = tp.base_for(support, (pre, grasp, lift), tp.tuck,
-                                                           max_tries=BASE_TRIES)  # fmt: skip
+            base, qs = tp.base_for(support, poses, tp.tuck, max_tries=BASE_TRIES)
             break
         except PlanningError as exc:
             failures.append(str(exc))
     else:
         raise PlanningError(f"pick {action.object}: {failures[0]}")
     tp.drive(f"drive to {support.name}", base)
-    tp.hand(HandSegment("pre-shape", pre_posture(tp.robot, action.posture), rules.GRASP_S))
-    tp.joint_move("to pre-grasp", q_pre)
+    tp.hand(HandSegment("pre-shape", pre_posture(tp.robot, posture), rules.GRASP_S))
+    tp.joint_move("to pre-grasp", qs[0])
     motion = tp.motion()
     tp._add(rules.settle(motion, tp.q_arm))
-    straddle = pre_grasp_distance(rel, approach) - PRE_GRASP_M
-    tp._add(rules.approach(motion, tp.q_arm, pre, grasp, straddle))
+    if rim:
+        # Down beside the edge, guarded: where the fingertips touch the support first (the
+        # support is higher than believed) the guard stops them there; then off it by
+        # RIM_LIFT_M (the executor starts each segment where the arm stopped, so the move is
+        # relative), still, and slide in guarded. Sliding on with the touch's force still on the
+        # wrist, the slide's guard stopped it at once (seed 4242, the saucer).
+        tp._add(rules.approach(motion, tp.q_arm, pre, beside, name="down beside the rim"))
+        off = Pose(beside.pos + (0.0, 0.0, RIM_LIFT_M), beside.quat)
+        tp._add(motion.line("off the support", tp.q_arm, beside, off, LIFT_SPEED_M_S))
+        tp._add(rules.settle(motion, tp.q_arm))
+        inside = Pose(grasp.pos + (0.0, 0.0, RIM_LIFT_M), grasp.quat)
+        tp._add(rules.approach(motion, tp.q_arm, off, inside, name="slide under the rim"))
+    else:
+        straddle = pre_grasp_distance(rel, approach) - PRE_GRASP_M
+        tp._add(rules.approach(motion, tp.q_arm, pre, grasp, straddle))
     # The approach may have stopped short: the executor shifts the next segment to start where
     # the arm really is.
-    tp.hand(rules.grasp(action.posture))
+    tp.hand(rules.grasp(posture))
     tp.carrying = action.object
     up = Pose(np.asarray(grasp.pos) + (0.0, 0.0, LIFT_CLEAR_M), grasp.quat)
     tp._add(motion.line("lift", tp.q_arm, grasp, up, LIFT_SPEED_M_S))
     tp._add(motion.line("lift back", tp.q_arm, up, lift))
-    tp.joint_move("carry", tp.carry_pose(lift), check=False)
+    tp.carry("carry", lift)
     return rel
 
 

@@ -180,7 +180,7 @@ def replay_pick(tp: TrialPlanner, action: ReplayAction) -> None:
     tp.hand(rules.grasp(POSTURE))
     tp.carrying = action.object
     tp._add(motion.line("lift", tp.q_arm, grasp, lift))
-    tp.joint_move("carry", tp.carry_pose(lift), check=False)
+    tp.carry("carry", lift)
 
 
 @dataclass

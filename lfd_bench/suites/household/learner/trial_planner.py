@@ -6,6 +6,7 @@ from __future__ import annotations
 
 from collections import Counter
 from collections.abc import Sequence
+from dataclasses import replace
 
 import mujoco
 import numpy as np
@@ -40,6 +41,7 @@ from lfd_bench.suites.household.learner.localization import (
     scan_from_scene,
 )
 from lfd_bench.suites.household.learner.mobile import (
+    Drive,
     DriveLimits,
     FreeSpace,
     base_trajectory,
@@ -50,13 +52,27 @@ from lfd_bench.suites.household.learner.room_map import Support, _planar, room_m
 
 JOINT_MOVE_SPEED = 1.0
 """Fraction of the robot's joint speed limit free joint-space moves use."""
+LOADED_MOVE_SPEED = 0.5
+"""The fraction while the hand holds something: a plate pinched at its rim hangs from the
+fingertips, and swung in at full joint speed it was shaken out (seed 4242)."""
+LOADED_ACCEL = 0.5
+"""The drive's accelerations while the hand holds something, as a fraction of the empty
+platform's: a 0.4 kg plate hanging from a rim pinch 0.6 m ahead of the axis swung out of the
+fingers when the base started and stopped at full acceleration (seed 777, trial 2)."""
 CARRY_OFFSETS = ((0.0, 0.0, 0.0), (0.1, 0.0, 0.0), (0.15, 0.0, 0.05), (0.2, 0.0, 0.0),
                  (0.1, 0.0, 0.1), (0.25, 0.0, 0.05), (0.3, 0.0, 0.0))  # fmt: skip
 """Offsets (base frame, m) from the tucked hand's position tried for carrying a load: a hand
 held level (a grasp from the side) cannot fold as close to the torso as one pointing down."""
+CARRY_SPEED_M_S = 0.15
+"""TCP speed (m/s) of the straight move that brings a load in over the platform."""
+CARRY_TURNS_RAD = tuple(np.radians((0.0, 45.0, -45.0, 90.0, -90.0, 135.0, -135.0, 180.0)))
+"""Turns of the carried load about the vertical tried at each carry offset."""
 DRIVE_CHECK_M = 0.05
 DRIVE_CHECK_RAD = 0.1
 """A drive is checked in 3D at samples this far apart."""
+HEAD_ON_M = (0.0, 0.3, 0.5)
+"""Straight legs (m) out of the start and into the goal tried for a drive, in turn, until one
+is clear in 3D (:func:`~.mobile.plan_drive`'s ``head_on_m``): the shortest drive first."""
 SEED_ITERS = 25
 """IK iterations each seed gets before the closest is solved on."""
 SEED_ROT_M = 0.1
@@ -103,6 +119,9 @@ class TrialPlanner:
             max_accel=limits.max_accel or rules.CART_ACCEL_M_S2 * 2.5,
             max_yaw_accel=limits.max_accel or 1.0,
         )
+        self.loaded_limits = replace(self.limits, max_accel=self.limits.max_accel * LOADED_ACCEL,
+                                     max_yaw_accel=self.limits.max_yaw_accel * LOADED_ACCEL)
+        """Gentler starts and stops while the hand holds something."""
         self.qpos = np.asarray(ctx.qpos, dtype=float).copy()
         self.arm_qadr = _arm_qadr(self.model, self.robot)
         self.base_qadr = _base_qadr(self.model, self.robot)
@@ -111,6 +130,8 @@ class TrialPlanner:
         self._table_body: int | None = table if table >= 0 else None
         """The movable table's body (the collision checkers are moved to the believed pose)."""
         self.carrying: str | None = None
+        self._drives: dict[tuple, Drive | str] = {}
+        """Drives checked so far (or why none was clear), by start, goal, arm and load."""
         self.estimates = dict(estimates or {})
         self._localise(self.estimates)
 
@@ -299,13 +320,70 @@ class TrialPlanner:
                 targets,
                 space,
                 sweet,
-                lambda b: self.reach(b, poses, q_init),
+                lambda b: self._reach_by_drive(b, poses, q_init),
                 max_tries=max_tries,
             )
         except PlanningError as exc:
             why = ", ".join(f"{n}x {w}" for w, n in self._why.most_common(3))
             raise PlanningError(f"{exc} ({why})") from None
         return pose, qs  # type: ignore[return-value]
+
+    def _reach_by_drive(self, base: np.ndarray, poses: Sequence[Pose], q_init: np.ndarray
+                        ) -> list[np.ndarray] | None:  # fmt: skip
+        """:meth:`reach`, and only where the base can drive there from where it stands with
+        the arm as it is now (the tucked arm, or the arm carrying a load): the drive is checked
+        in 3D, so a base pose beside a wall the arm would sweep into is passed over for the
+        next instead of failing the plan."""
+        qs = self.reach(base, poses, q_init)
+        if qs is None:
+            return None
+        try:
+            self._drive_to(base)
+        except PlanningError:
+            self._why["no drive there clear in 3D"] += 1
+            return None
+        return qs
+
+    def _drive_to(self, goal: np.ndarray) -> Drive:
+        """The first drive (:data:`HEAD_ON_M`) from the believed pose to ``goal`` along which
+        the whole robot, arm held as it is, stays clear in 3D; remembered for :meth:`drive`."""
+        key = (tuple(np.round(self.belief, 9)), tuple(np.round(goal, 9)),
+               tuple(np.round(self.q_arm, 9)), self.carrying, tuple(sorted(self.placed)))
+        cached = self._drives.get(key)
+        if isinstance(cached, Drive):
+            return cached
+        if cached is not None:
+            raise PlanningError(cached)
+        why = ""
+        for head_on in HEAD_ON_M:
+            try:
+                limits = self.limits if self.carrying is None else self.loaded_limits
+                drive = plan_drive(self.belief, goal, self.space(self.platform), limits, head_on)
+            except PlanningError as exc:
+                why = why or str(exc)
+                continue
+            hit = self._drive_hits(drive)
+            if hit is None:
+                self._drives[key] = drive
+                return drive
+            why = why or hit
+        self._drives[key] = why
+        raise PlanningError(why)
+
+    def _drive_hits(self, drive: Drive) -> str | None:
+        """Where along ``drive`` the robot (arm as it is now) would touch something, or None."""
+        checker = self._robot_checker()
+        last = None
+        for pose in drive.poses:
+            if last is not None and (np.linalg.norm(pose[:2] - last[:2]) < DRIVE_CHECK_M
+                                     and abs(pose[2] - last[2]) < DRIVE_CHECK_RAD):  # fmt: skip
+                continue
+            last = pose
+            q = np.concatenate([pose, self.q_arm])
+            if not checker.is_free(q):
+                hits = ", ".join(f"{a}-{b}" for a, b, _ in checker.contacts(q)[:2])
+                return f"the robot would touch {hits} at {np.round(pose, 2).tolist()}"
+        return None
 
     def _sweet_spot(self) -> np.ndarray:
         """Where (base frame, xy) the wrist is most comfortable: ahead of the shoulder by the
@@ -340,7 +418,8 @@ class TrialPlanner:
             elif not checker.segment_free(start, goal, 0.05):
                 lo, hi = checker.joint_limits()
                 path = rrt_connect(checker, start, goal, lo, hi, self.rng, max_iters=800)
-        t, q = retime(path, JOINT_MOVE_SPEED * self.robot.max_joint_velocity, 0.02,
+        speed = JOINT_MOVE_SPEED if self.carrying is None else LOADED_MOVE_SPEED
+        t, q = retime(path, speed * self.robot.max_joint_velocity, 0.02,
                       stop_at_waypoints=True)  # fmt: skip
         if len(t) < 2:
             return
@@ -350,20 +429,10 @@ class TrialPlanner:
     def drive(self, name: str, goal: np.ndarray) -> None:
         """Drive the base (arm held as it is) to a map pose, drivable, its platform clear of
         the furniture's footprints and the whole robot clear in 3D along the way."""
-        drive = plan_drive(self.belief, goal, self.space(self.platform), self.limits)
-        checker = self._robot_checker()
-        last = None
-        for pose in drive.poses:
-            if last is not None and (np.linalg.norm(pose[:2] - last[:2]) < DRIVE_CHECK_M
-                                     and abs(pose[2] - last[2]) < DRIVE_CHECK_RAD):  # fmt: skip
-                continue
-            last = pose
-            q = np.concatenate([pose, self.q_arm])
-            if not checker.is_free(q):
-                hits = ", ".join(f"{a}-{b}" for a, b, _ in checker.contacts(q)[:2])
-                raise PlanningError(
-                    f"{name}: the robot would touch {hits} at {np.round(pose, 2).tolist()}"
-                )
+        try:
+            drive = self._drive_to(goal)
+        except PlanningError as exc:
+            raise PlanningError(f"{name}: {exc}") from None
         t, q_map = base_trajectory(drive, self.q_arm)
         q = q_map.copy()
         q[:, : self.nb] = odometry_command(self.q[: self.nb], self.belief, q_map[:, : self.nb])
@@ -375,23 +444,47 @@ class TrialPlanner:
 
     def carry_pose(self, hand_world: Pose) -> np.ndarray:
         """Arm joints that bring a held load in over the platform: the tucked hand's position
-        (or near it) with the hand's orientation relative to the base kept, so the load stays
-        as it was lifted."""
+        (or near it, :data:`CARRY_OFFSETS`) with the hand's tilt kept, so the load stays as it
+        was lifted, turned about the vertical if need be (:data:`CARRY_TURNS_RAD`: a level
+        load stays level). The saucer's top grasp, held as lifted, put the wrist into the
+        forearm at the tucked position and out of reach everywhere ahead of it (seed 4242)."""
         self._reference(self.belief)
         tucked = self.planner.forward(self.tuck)
         base_pose = Pose(np.array([*self.belief[:2], 0.0]), yaw_quat(self.belief[2]))
         in_base = base_pose.inverse() @ hand_world
         tuck_in_base = base_pose.inverse() @ tucked
+        seeds = (self.q_arm, self.tuck, *ik_seeds(self.robot.name))
+        self._reference(self.belief)
         for offset in CARRY_OFFSETS:
-            target = base_pose @ Pose(tuck_in_base.pos + offset, in_base.quat)
-            for seed in (self.q_arm, self.tuck):
+            for turn in CARRY_TURNS_RAD:
+                quat = (Pose(np.zeros(3), yaw_quat(turn)) @ in_base).quat
+                target = base_pose @ Pose(tuck_in_base.pos + offset, quat)
+                q_near = self._best_seed(target, seeds)
                 try:
-                    q = self.planner.solve(target, seed)
+                    q = self.planner.solve(target, q_near)
                 except PlanningError:
                     continue
                 if self.robot_free(self.belief, q):
                     return q
         raise PlanningError("no arm pose carries the load over the platform")
+
+    def carry(self, name: str, hand_world: Pose) -> None:
+        """Bring the held load in over the platform (:meth:`carry_pose`): a straight TCP move
+        at :data:`CARRY_SPEED_M_S`, the tilt kept all the way; a joint move where the line has
+        no IK solution. A joint move turns the hand however the joints interpolate: a plate
+        pinched at its rim was tipped out of the fingers half way (seed 777, trial 4)."""
+        q_goal = self.carry_pose(hand_world)
+        self._reference(self.belief)
+        start = self.planner.forward(self.q_arm)
+        goal = self.planner.forward(q_goal)
+        try:
+            self._add(self.motion().line(name, self.q_arm, start, goal, CARRY_SPEED_M_S))
+        except PlanningError:
+            pass
+        # The line's IK may end with the elbow elsewhere than the carry pose's (the arm is
+        # redundant), parked beside the table then it hit it: the last stretch in joint space,
+        # about the same hand pose.
+        self.joint_move(name, q_goal, check=False)
 
     def plan(self) -> Plan:
         return Plan(tuple(self.segments), dict(self.info))
