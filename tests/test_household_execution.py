@@ -567,3 +567,92 @@ def test_turns_between_drive_legs_keep_the_base_yaw_in_its_servo_range():
         legs = drive_legs([np.array([0.0, 0.0]), np.array(end)], start, 0.0)
         yaws = [p[2] for _, a, b in legs for p in (a, b)]
         assert max(abs(y) for y in yaws) <= MAX_YAW_RAD + 1e-9, end
+
+
+def test_a_drive_can_leave_and_arrive_head_on_without_turning_beside_the_furniture():
+    """With ``head_on_m`` the base backs straight out of its start and drives its last stretch
+    straight along the goal's heading: every turn in place happens out in the room, where the
+    tucked arm, reaching past the footprint, sweeps nothing (seed 4242: a turn at the counter
+    put the fingers into the wall)."""
+    space = FreeSpace(ROOM, radius=0.3)
+    start = np.array([0.8, 1.0, np.pi / 2])  # facing the counter, 0.4 m off it
+    goal = np.array([-0.6, -0.1, -np.pi / 2])  # facing the table from the north
+    plain = plan_drive(start, goal, space, LIMITS)
+    head_on = plan_drive(start, goal, space, LIMITS, head_on_m=0.4)
+    turning = np.abs(np.diff(head_on.poses[:, 2])) > 1e-9
+    near_start = np.linalg.norm(head_on.poses[1:, :2] - start[:2], axis=1) < 0.39
+    near_goal = np.linalg.norm(head_on.poses[1:, :2] - goal[:2], axis=1) < 0.39
+    assert not (turning & (near_start | near_goal)).any()
+    assert (np.abs(np.diff(plain.poses[:, 2])) > 1e-9)[
+        np.linalg.norm(plain.poses[1:, :2] - goal[:2], axis=1) < 1e-6].any(), \
+        "the plain drive turns in place at its goal"  # fmt: skip
+    assert np.allclose(head_on.poses[-1][:2], goal[:2])
+    assert np.cos(head_on.poses[-1][2] - goal[2]) == pytest.approx(1.0)
+    assert np.abs(sideways_speed(head_on.t, head_on.poses)).max() < 1e-6
+
+
+def test_a_rim_pinch_takes_the_demonstrated_bearing_and_slides_in_level():
+    """A plate's precision grasp becomes the hand's rim pinch where the person held the rim:
+    the slide-in is horizontal, towards the plate's axis from the mapped grasp centre's
+    bearing; the tool axis is tilted down by the rim pose's tilt; F1 and F2's fingertips end
+    the rim radius from the axis, just over the support."""
+    from lfd_bench.suites.household.learner.arm_model import _hand_sites, site_in_tcp
+    from lfd_bench.suites.household.learner.pick_place import rim_variants
+    from lfd_bench.suites.household.learner.program import PickPlace
+    from lfd_bench.suites.household.robot import RIM_TILT, RIM_TIP_HEIGHT
+
+    bearing = np.radians(-100.0)
+    centre = Pose(np.array([0.12 * np.cos(bearing), 0.12 * np.sin(bearing), 0.026]),
+                  np.array([1.0, 0.0, 0.0, 0.0]))  # fmt: skip
+    action = PickPlace.from_dict({
+        **_glass_action().to_dict(), "object": "plate", "posture": "precision",
+        "grasp_in_object": [*centre.pos, *centre.quat],
+    })  # fmt: skip
+    variants = rim_variants(action, "precision", 0.123, 0, site_in_tcp("albert", "ft"))
+    assert len(variants) == 8
+    rel, approach = variants[0]
+    assert approach[2] == 0.0
+    assert np.allclose(approach[:2], -np.array([np.cos(bearing), np.sin(bearing)]))
+    tool = rel.rotation[:, 2]
+    assert np.degrees(np.arcsin(-tool[2])) == pytest.approx(np.degrees(RIM_TILT), abs=1e-6)
+    sites = _hand_sites("albert")
+    tcp = sites["pinch"]
+    tips = [rel @ (tcp.inverse() @ sites[f"f{i}_tip"]) for i in (1, 2)]
+    mid = 0.5 * (tips[0].pos + tips[1].pos)
+    assert np.hypot(*mid[:2]) == pytest.approx(np.sqrt(0.123**2 - 0.025**2), abs=0.01)
+    assert mid[2] == pytest.approx(RIM_TIP_HEIGHT, abs=0.01)
+    assert np.arctan2(mid[1], mid[0]) == pytest.approx(bearing, abs=0.05)
+
+
+def test_a_carried_load_comes_in_over_the_platform_as_level_as_it_was_lifted():
+    """Whatever the hand's turn about the vertical at the lift, the carry pose keeps its tilt
+    (a level load stays level), is clear of robot and scene, and brings the hand in nearer
+    the base's axis."""
+    from lfd_bench.geometry import yaw_quat
+    from lfd_bench.harness.trial import perceived_qpos, prepare
+    from lfd_bench.learners.base import PlanningContext
+    from lfd_bench.perception.localize import get_perception
+    from lfd_bench.sim.scene import scene_for
+    from lfd_bench.suites.household.learner.learner import TrialPlanner
+    from lfd_bench.tasks import get_task
+
+    task = get_task("household/lay-table-v1")
+    scene = scene_for(task.id)
+    prepare(scene, 12)
+    est = get_perception("oracle", 0.0, 0.0).localize(scene, np.random.default_rng(12))
+    ctx = PlanningContext(task, scene.arm_q(), scene.model.opt.timestep, model=scene.model,
+                          qpos=perceived_qpos(scene, est))  # fmt: skip
+    tp = TrialPlanner(ctx, np.random.default_rng(12), est)
+    tp._reference(tp.belief)
+    base = Pose(np.array([*tp.belief[:2], 0.0]), yaw_quat(tp.belief[2]))
+    tilted = Pose(np.zeros(3), mat_to_quat(np.array([[1.0, 0, 0], [0, -1, 0], [0, 0, -1]])))
+    for deg in (0.0, 75.0, 160.0, -110.0):
+        turn = Pose(np.zeros(3), yaw_quat(np.radians(deg)))
+        lift = base @ Pose(np.array([0.65, 0.05, 1.0]), (turn @ tilted).quat)
+        q = tp.carry_pose(lift)
+        tp._reference(tp.belief)
+        held = tp.planner.forward(q)
+        assert held.rotation[2, 2] == pytest.approx(lift.rotation[2, 2], abs=2e-3)
+        assert tp.robot_free(tp.belief, q)
+        reach = lambda p: np.hypot(*(base.inverse() @ p).pos[:2])  # noqa: E731
+        assert reach(held) < reach(lift)

@@ -73,11 +73,10 @@ def _turns(n: int) -> list[float]:
     """Angles of an n-fold symmetry, nearest the demonstrated first (0, +, -, ...)."""
     steps = [0, *(k * sign for k in range(1, n // 2 + 1) for sign in (1, -1))]
     seen, out = set(), []
-    for k in steps:
-        a = float(np.arctan2(np.sin(2 * np.pi * k / n), np.cos(2 * np.pi * k / n)))
-        if round(a, 6) not in seen:
-            seen.add(round(a, 6))
-            out.append(a)
+    for k in steps:  # by k mod n: the half turn came twice, as +pi and -pi
+        if k % n not in seen:
+            seen.add(k % n)
+            out.append(float(np.arctan2(np.sin(2 * np.pi * k / n), np.cos(2 * np.pi * k / n))))
     return out
 
 
@@ -138,7 +137,7 @@ def grasp_variants(
 
 RIM_ABOVE_M = 0.08
 """A rim pinch's hand comes down beside the edge from this high (m) over where it slides in."""
-RIM_LIFT_M = 0.001
+RIM_LIFT_M = 0.002
 """How far (m) a rim pinch's fingertips are raised off where they came down before sliding in
 under the rim: the rim pose leaves them 0.3 mm over the support, and a saucer's edge stands
 about 2.7 mm above their tops (assets/objects/hh_saucer.xml)."""
