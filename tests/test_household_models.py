@@ -15,6 +15,8 @@ while an open hand lifts nothing.
 
 from __future__ import annotations
 
+import copy
+
 import os
 
 os.environ.setdefault("MUJOCO_GL", "egl")
@@ -35,6 +37,7 @@ from lfd_bench.suites.household.robot import (  # noqa: E402
     HAND_ACTUATORS,
     HAND_POSTURES,
     LASER_ANGLES,
+    POSTURE_FORCE_LIMITS,
     LASER_POS,
     LASER_SITES,
     OBJECT_GRASPS,
@@ -228,7 +231,8 @@ def _rig(asset: str | None) -> tuple[mujoco.MjModel, dict[str, int]]:
 
 class Rig:
     def __init__(self, asset: str | None) -> None:
-        self.m, self.ids = _rig(asset)
+        model, self.ids = _rig(asset)
+        self.m = copy.copy(model)  # close() sets force ranges: never on the cached model
         self.d = mujoco.MjData(self.m)
         self.acts = [self.m.actuator(f"hand/{a}").id for a in HAND_ACTUATORS]
 
@@ -247,6 +251,14 @@ class Rig:
             d.qpos[m.jnt_qposadr[m.actuator_trnid[act, 0]]] = v
         d.qpos[m.jnt_qposadr[m.joint("hand/f2_spread").id]] = values[0]
         mujoco.mj_forward(m, d)
+
+    def close(self, posture: str, limits: bool = True) -> None:
+        """Command a posture with its finger torque limits, as the scene's ``set_hand`` does."""
+        m = self.m
+        self.d.ctrl[self.acts] = HAND_POSTURES[posture]
+        for act, limit in zip(self.acts, POSTURE_FORCE_LIMITS.get(posture, ()), strict=False):
+            if limits and np.isfinite(limit):
+                m.actuator_forcerange[act] = (-limit, limit)
 
     def hand_contacts(self) -> set[str]:
         m, d = self.m, self.d
@@ -280,7 +292,7 @@ def _grasp_lift_shake(rig: Rig, close: str) -> tuple[float, float]:
     """Close (1 s), lift 10 cm (1 s), shake +-2 cm at 2 Hz for 1 s in x and z (phase-shifted):
     how far the object rose, and the most it moved in the hand during the shake."""
     z0 = float(rig.d.xpos[rig.ids["obj"]][2])
-    rig.d.ctrl[rig.acts] = HAND_POSTURES[close]
+    rig.close(close)
     rig.run(1.0)
     rig.run(1.0, lambda t: np.array([0.0, 0.0, LIFT * _smooth(t, 1.0)]))
     lifted = float(rig.d.xpos[rig.ids["obj"]][2]) - z0
@@ -349,6 +361,34 @@ def test_each_object_is_held_through_a_shake(asset: str) -> None:
     closed = sum(d.qpos[m.jnt_qposadr[m.joint(f"hand/{j}").id]] for j in ALBERT.hand.opening_joints)
     opening = 3 * 2.44 - closed
     assert opening < ALBERT.hand.released_opening, f"opening {opening:.2f} rad counts as let go"
+
+
+SWAY_M = 0.5  # m: the hand swayed 1 m back and forth ...
+SWAY_PERIOD_S = 8.0  # ... over 8 s: 0.31 m/s² at the ends, a drive's starts and stops
+SWAY_S = 12.0
+
+
+@pytest.mark.parametrize("asset", ["hh_cup", "hh_jar"])
+@pytest.mark.parametrize("limits", [True, False], ids=["posture torques", "full F3 torque"])
+def test_a_circular_wrap_holds_while_the_base_drives(asset: str, limits: bool) -> None:
+    """Carried while the base drives: lifted, then swayed gently for 12 s. The short shake
+    above is passed either way; the long sway only with F3 at the circular wrap's torque
+    (robot.OPPOSED_FINGER_TORQUE): at full torque F3 pushes the cup out between F1 and F2."""
+    spec = OBJECT_GRASPS[asset]
+    rig = Rig(asset)
+    obj = _object_start(asset)
+    rig.start(object_grasp_pose(asset, obj), f"{spec.grasp}_pre", obj)
+    rig.close(spec.grasp, limits=limits)
+    rig.run(1.0)
+    rig.run(1.0, lambda t: np.array([0.0, 0.0, LIFT * _smooth(t, 1.0)]))
+    held = rig.in_hand()
+    sway = lambda t: np.array([SWAY_M * (1 - np.cos(2 * np.pi * t / SWAY_PERIOD_S)), 0, 0])  # noqa: E731
+    rig.run(SWAY_S, sway)
+    moved = float(np.linalg.norm(rig.in_hand() - held))
+    if limits:
+        assert moved < HELD_TOL, f"{asset} moved {moved * 100:.2f} cm in the hand"
+    else:
+        assert moved > 0.05, f"{asset} held at full F3 torque: the test shows nothing"
 
 
 @pytest.mark.parametrize("asset", ["hh_glass", "hh_saucer"])

@@ -94,8 +94,16 @@ same grasp loads the counter with 5.4 weights. (The BH8's controller sets each m
 current limit, approx.) Not in the rim pinches (precision, tripod): there F1 and F2 lift the
 disk under its rim against F3 pressing on top and its weight, and at half torque the plate
 stayed on the counter (tests/test_household_models.py)."""
+OPPOSED_FINGER_TORQUE = FINGER_TORQUE / 2
+"""F3's limit (N m) in the circular wrap. There F1 and F2 meet the cup's or the jar's wall across
+it from each other, squeezing along the hand's x, while F3 pushes along -y, across their line:
+only F1's and F2's friction holds F3's push. At full torque F3 pushed 20 N against 9 N of their
+friction, and the cup crept out of the hand and fell when the base drove with it at 0.25-0.31
+m/s² (seed 6161, and the slow sway of tests/test_household_models.py); at half torque F1 and F2
+squeeze with 21 N and the cup stays within 2.4 mm over 12 s of sway."""
 POSTURE_FORCE_LIMITS: dict[str, tuple[float, ...]] = {
-    name: (np.nan, PAIRED_FINGER_TORQUE, PAIRED_FINGER_TORQUE, np.nan) for name in ("prismatic",)
+    "prismatic": (np.nan, PAIRED_FINGER_TORQUE, PAIRED_FINGER_TORQUE, np.nan),
+    "circular": (np.nan, np.nan, np.nan, OPPOSED_FINGER_TORQUE),
 }
 """Force limits (spread, F1, F2, F3; NaN: the MJCF's) while a posture is commanded."""
 
@@ -280,11 +288,12 @@ ALBERT = register_robot(
             postures=HAND_POSTURES,
             opening_joints=("f1_prox", "f2_prox", "f3_prox"),
             # The opening is 3 x 2.44 rad minus the three proximal angles. An opened hand's
-            # fingers stall within 0.04 rad of 0 (joint friction 1 N m / kp 25): at most 0.12
-            # rad in all; the widest grasps close them by 0.28 rad in all (the 7 cm glass: F1
-            # and F2 0.14 each pressing it against a straight F3; the can 0.35, the box 0.31).
-            # Halfway: 7.32 - 0.2.
-            released_opening=7.12,
+            # fingers stall near 0 (joint friction 1 N m / kp 25): 7.314-7.319 rad measured
+            # after every object's grasp; the widest grasp, at its posture's torques, closes
+            # them by 0.16 rad in all (the 7 cm glass in the prismatic wrap, F1 and F2 at half
+            # torque: 7.162; the box 7.123, the can 7.111). Halfway: 7.24. (7.12, set before
+            # the model tests applied the posture torques, read the held glass as let go.)
+            released_opening=7.24,
             tcp_site="pinch",
             posture_force_limits=POSTURE_FORCE_LIMITS,
         ),

@@ -251,9 +251,12 @@ def grasp(posture: str, arm: int = 0) -> HandSegment:
                        speed_rad_s=CLOSE_SPEED_RAD_S)  # fmt: skip
 
 
-def release(arm: int = 0) -> HandSegment:
-    """Ungrasp: open the hand, the arm held."""
-    return HandSegment("release", "open", GRASP_S, arm=arm)
+def release(arm: int = 0, posture: str = "open") -> HandSegment:
+    """Ungrasp: open the hand, the arm held. ``posture``: the open hand to go to, the grasp's
+    pre-shape where it has one (``circular_pre``, ``tripod_pre``): going to ``open`` swings the
+    spread back to 0 with the fingers still at the object, and F1 and F2 clamped the cup against
+    F3's open finger and carried it off again (seed 6161)."""
+    return HandSegment("release", posture, GRASP_S, arm=arm)
 
 
 def retract(motion: ArmMotion, q_arm: np.ndarray, at: Pose, direction: np.ndarray,

@@ -310,7 +310,7 @@ def place(tp: TrialPlanner, action: PickPlace, grasp_in_object: Pose, yaw_symmet
         tp._add(rules.place(motion, tp.q_arm, above, hand))
     else:
         tp._add(motion.line("put down", tp.q_arm, above, hand))
-    tp.hand(rules.release())
+    tp.hand(rules.release(posture=pre_posture(tp.robot, action.posture)))
     tp.carrying = None
     tp._add(motion.line("retract", tp.q_arm, hand, release))
     tp.placed[action.object] = goal_obj
