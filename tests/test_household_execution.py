@@ -423,7 +423,11 @@ def test_the_glass_is_grasped_and_put_down_unbroken(glass_trial):
 
 def test_a_posture_sets_its_own_finger_torques_and_others_restore_the_hands():
     from lfd_bench.sim.scene import scene_for
-    from lfd_bench.suites.household.robot import FINGER_TORQUE, PAIRED_FINGER_TORQUE
+    from lfd_bench.suites.household.robot import (
+        FINGER_TORQUE,
+        OPPOSED_FINGER_TORQUE,
+        PAIRED_FINGER_TORQUE,
+    )
 
     scene = scene_for("household/lay-table-v1")
     acts = scene.hand_acts[0]
@@ -431,6 +435,9 @@ def test_a_posture_sets_its_own_finger_torques_and_others_restore_the_hands():
     limits = scene.model.actuator_forcerange[acts, 1]
     assert np.allclose(limits[1:], (PAIRED_FINGER_TORQUE, PAIRED_FINGER_TORQUE, FINGER_TORQUE))
     scene.set_hand(0, "circular")
+    limits = scene.model.actuator_forcerange[acts, 1]
+    assert np.allclose(limits[1:], (FINGER_TORQUE, FINGER_TORQUE, OPPOSED_FINGER_TORQUE))
+    scene.set_hand(0, "precision")
     assert np.allclose(scene.model.actuator_forcerange[acts, 1][1:], FINGER_TORQUE)
     scene.set_hand(0, "open")
 
