@@ -427,6 +427,7 @@ def test_a_posture_sets_its_own_finger_torques_and_others_restore_the_hands():
         FINGER_TORQUE,
         OPPOSED_FINGER_TORQUE,
         PAIRED_FINGER_TORQUE,
+        RIM_FINGER_TORQUE,
     )
 
     scene = scene_for("household/lay-table-v1")
@@ -437,7 +438,10 @@ def test_a_posture_sets_its_own_finger_torques_and_others_restore_the_hands():
     scene.set_hand(0, "circular")
     limits = scene.model.actuator_forcerange[acts, 1]
     assert np.allclose(limits[1:], (FINGER_TORQUE, FINGER_TORQUE, OPPOSED_FINGER_TORQUE))
-    scene.set_hand(0, "precision")
+    scene.set_hand(0, "tripod")
+    limits = scene.model.actuator_forcerange[acts, 1]
+    assert np.allclose(limits[1:], (RIM_FINGER_TORQUE, RIM_FINGER_TORQUE, FINGER_TORQUE))
+    scene.set_hand(0, "closed")
     assert np.allclose(scene.model.actuator_forcerange[acts, 1][1:], FINGER_TORQUE)
     scene.set_hand(0, "open")
 

@@ -32,6 +32,7 @@ from lfd_bench.geometry import Pose, yaw_quat  # noqa: E402
 from lfd_bench.sim.placement import BASE_KEY, fixture_key, sample_placement  # noqa: E402
 from lfd_bench.sim.scene import _load, scene_for  # noqa: E402
 from lfd_bench.suites.household import room  # noqa: E402
+from lfd_bench.suites.household.learner.force_rules import CLOSE_SPEED_RAD_S  # noqa: E402
 from lfd_bench.suites.household.robot import (  # noqa: E402
     ALBERT,
     HAND_ACTUATORS,
@@ -252,13 +253,22 @@ class Rig:
         d.qpos[m.jnt_qposadr[m.joint("hand/f2_spread").id]] = values[0]
         mujoco.mj_forward(m, d)
 
-    def close(self, posture: str, limits: bool = True) -> None:
-        """Command a posture with its finger torque limits, as the scene's ``set_hand`` does."""
+    def close(self, posture: str, limits: bool = True, speed: float = 0.0) -> None:
+        """Command a posture with its finger torque limits, as the scene's ``set_hand`` does;
+        with ``speed`` (rad/s) the set-points travel there at that rate, as the executor's
+        speed-limited close (stepping the physics until they arrive)."""
         m = self.m
-        self.d.ctrl[self.acts] = HAND_POSTURES[posture]
         for act, limit in zip(self.acts, POSTURE_FORCE_LIMITS.get(posture, ()), strict=False):
             if limits and np.isfinite(limit):
                 m.actuator_forcerange[act] = (-limit, limit)
+        goal = np.asarray(HAND_POSTURES[posture], dtype=float)
+        if speed > 0:
+            step = speed * m.opt.timestep
+            while np.any(np.abs(goal - self.d.ctrl[self.acts]) > 1e-9):
+                ctrl = self.d.ctrl[self.acts]
+                self.d.ctrl[self.acts] = ctrl + np.clip(goal - ctrl, -step, step)
+                mujoco.mj_step(m, self.d)
+        self.d.ctrl[self.acts] = goal
 
     def hand_contacts(self) -> set[str]:
         m, d = self.m, self.d
@@ -368,17 +378,18 @@ SWAY_PERIOD_S = 8.0  # ... over 8 s: 0.31 m/s² at the ends, a drive's starts an
 SWAY_S = 12.0
 
 
-@pytest.mark.parametrize("asset", ["hh_cup", "hh_jar"])
-@pytest.mark.parametrize("limits", [True, False], ids=["posture torques", "full F3 torque"])
-def test_a_circular_wrap_holds_while_the_base_drives(asset: str, limits: bool) -> None:
+@pytest.mark.parametrize("asset", ["hh_cup", "hh_jar", "hh_plate", "hh_saucer"])
+@pytest.mark.parametrize("limits", [True, False], ids=["posture torques", "full torques"])
+def test_a_wrap_or_pinch_holds_while_the_base_drives(asset: str, limits: bool) -> None:
     """Carried while the base drives: lifted, then swayed gently for 12 s. The short shake
-    above is passed either way; the long sway only with F3 at the circular wrap's torque
-    (robot.OPPOSED_FINGER_TORQUE): at full torque F3 pushes the cup out between F1 and F2."""
+    above is passed either way; the long sway only at the posture's own finger torques
+    (robot.OPPOSED_FINGER_TORQUE, RIM_FINGER_TORQUE): at full torque F3 pushes the cup out
+    between F1 and F2, and F1 and F2 push F3 open until the plate or saucer turns out."""
     spec = OBJECT_GRASPS[asset]
     rig = Rig(asset)
     obj = _object_start(asset)
     rig.start(object_grasp_pose(asset, obj), f"{spec.grasp}_pre", obj)
-    rig.close(spec.grasp, limits=limits)
+    rig.close(spec.grasp, limits=limits, speed=CLOSE_SPEED_RAD_S)  # as the grasp rule closes
     rig.run(1.0)
     rig.run(1.0, lambda t: np.array([0.0, 0.0, LIFT * _smooth(t, 1.0)]))
     held = rig.in_hand()
@@ -388,7 +399,7 @@ def test_a_circular_wrap_holds_while_the_base_drives(asset: str, limits: bool) -
     if limits:
         assert moved < HELD_TOL, f"{asset} moved {moved * 100:.2f} cm in the hand"
     else:
-        assert moved > 0.05, f"{asset} held at full F3 torque: the test shows nothing"
+        assert moved > HELD_TOL, f"{asset} held at full torques: the test shows nothing"
 
 
 @pytest.mark.parametrize("asset", ["hh_glass", "hh_saucer"])

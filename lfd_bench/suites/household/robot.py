@@ -91,9 +91,15 @@ hard as the one opposite it. At full torque on both, F1 and F2 pushed a 7 cm gla
 F3's force: F3 gave way, the glass was shoved across the counter and tipped onto its edge,
 which pressed the counter with 90 N (41.7 times its weight; seed 101); at half torque the
 same grasp loads the counter with 5.4 weights. (The BH8's controller sets each motor's
-current limit, approx.) Not in the rim pinches (precision, tripod): there F1 and F2 lift the
-disk under its rim against F3 pressing on top and its weight, and at half torque the plate
-stayed on the counter (tests/test_household_models.py)."""
+current limit, approx.) The rim pinches have their own (:data:`RIM_FINGER_TORQUE`)."""
+RIM_FINGER_TORQUE = 1.5
+"""Each of F1 and F2's limit (N m) in the rim pinches (precision, tripod): they lift the disk
+under its rim against F3 pressing on top and against its weight. At full torque the two
+together (5 N m) pushed F3 (2.5 N m) open over seconds and the plate or the saucer turned out
+of the hand: the plate fell in the model tests' 12 s sway and in half the lay-table trials
+(seed 6161), the saucer on the way in to the table. At half torque (1.25 N m) the 0.4 kg
+plate barely rose off the counter; at 1.5 N m both stay within 7 mm through the sway
+(tests/test_household_models.py)."""
 OPPOSED_FINGER_TORQUE = FINGER_TORQUE / 2
 """F3's limit (N m) in the circular wrap. There F1 and F2 meet the cup's or the jar's wall across
 it from each other, squeezing along the hand's x, while F3 pushes along -y, across their line:
@@ -104,6 +110,8 @@ squeeze with 21 N and the cup stays within 2.4 mm over 12 s of sway."""
 POSTURE_FORCE_LIMITS: dict[str, tuple[float, ...]] = {
     "prismatic": (np.nan, PAIRED_FINGER_TORQUE, PAIRED_FINGER_TORQUE, np.nan),
     "circular": (np.nan, np.nan, np.nan, OPPOSED_FINGER_TORQUE),
+    "precision": (np.nan, RIM_FINGER_TORQUE, RIM_FINGER_TORQUE, np.nan),
+    "tripod": (np.nan, RIM_FINGER_TORQUE, RIM_FINGER_TORQUE, np.nan),
 }
 """Force limits (spread, F1, F2, F3; NaN: the MJCF's) while a posture is commanded."""
 

@@ -229,7 +229,8 @@ def approach_direction(pre: Pose, grasp: Pose) -> np.ndarray:
 
 
 def approach(motion: ArmMotion, q_arm: np.ndarray, pre: Pose, grasp: Pose,
-             straddle: float = 0.0, name: str = "approach") -> GuardedSegment:  # fmt: skip
+             straddle: float = 0.0, name: str = "approach",
+             threshold: float = APPROACH_FORCE_N) -> GuardedSegment:  # fmt: skip
     """Approach rule: along the approach direction to (a little past) the grasp pose, stopping
     on a push back along it of :data:`APPROACH_FORCE_N`. ``straddle``: how far (m) the open
     fingers reach past the object along the approach at the grasp (a wrap from the side: the
@@ -239,7 +240,7 @@ def approach(motion: ArmMotion, q_arm: np.ndarray, pre: Pose, grasp: Pose,
     approach never stopped on."""
     a = approach_direction(pre, grasp)
     beyond = Pose(np.asarray(grasp.pos) + a * APPROACH_OVERSHOOT_M, grasp.quat)
-    return motion.guarded(name, q_arm, pre, beyond, -a, APPROACH_FORCE_N,
+    return motion.guarded(name, q_arm, pre, beyond, -a, threshold,
                           yield_rate=APPROACH_YIELD_M_S_PER_N,
                           zone=CONTACT_ZONE_M + max(0.0, straddle))  # fmt: skip
 

@@ -148,9 +148,9 @@ class MacroOpsSkill:
             symmetry = spec.yaw_symmetry
             model = OBJECT_GRASPS.get(spec.asset)
             closing = model.closing_yaw if model is not None and symmetry != 0 else None
-            rim = model.size if model is not None and model.approach == "rim" else None
-            used = pick(tp, action, obj, symmetry, closing, rim)
-            place(tp, action, used, symmetry)
+            rim = model if model is not None and model.approach == "rim" else None
+            used, posture = pick(tp, action, obj, symmetry, closing, rim)
+            place(tp, action, used, symmetry, posture=posture)
         return tp.plan()
 
     def describe(self) -> str:

@@ -14,7 +14,7 @@ from lfd_bench.suites.household.learner import force_rules as rules
 from lfd_bench.suites.household.learner.arm_model import site_in_tcp
 from lfd_bench.suites.household.learner.program import PickPlace
 from lfd_bench.suites.household.learner.trial_planner import BASE_TRIES, TrialPlanner
-from lfd_bench.suites.household.robot import RIM_SLIDE, rim_grasp_pose
+from lfd_bench.suites.household.robot import RIM_SLIDE, ObjectGrasp, rim_grasp_pose
 
 PRE_GRASP_M = 0.12
 """How far back along the approach the hand is pre-shaped before the guarded approach: the
@@ -106,6 +106,7 @@ def grasp_variants(
     yaw_symmetry: int,
     closing_yaw: float | None = None,
     turn_centre: np.ndarray | None = None,
+    raises: tuple[float, ...] = GRASP_RAISES_M,
 ) -> list[tuple[Pose, np.ndarray]]:
     """The mapped grasp and the grasps that are the same to the object and the hand: turned
     about a symmetric object's axis, and about the approach axis of a symmetric closing
@@ -121,7 +122,7 @@ def grasp_variants(
     object_turns = _turns(OBJECT_TURNS if yaw_symmetry == 0 else max(1, yaw_symmetry))
     hand_turns = _by_closing(action, _turns(HAND_TURNS.get(action.posture, 1)), closing_yaw)
     out = []
-    for dz in GRASP_RAISES_M:
+    for dz in raises:
         for yaw in object_turns:
             for roll in hand_turns:
                 turn_obj = Pose(np.array([0.0, 0.0, dz]), yaw_quat(yaw))
@@ -135,9 +136,16 @@ def grasp_variants(
     return out
 
 
+RIM_SLIDE_FORCE_N = 3.0
+"""Push (N) back along the slide that ends a rim pinch's slide in: above the approach's 1.5 N,
+which a fingertip brushing the rim's edge on the way under passed for its 20 ms, and the
+slide stopped a centimetre short with F3 beyond the rim (seed 6161, trial 2: the plate hung
+from F1 and F2 and fell). Under the crockery's "broken" limits (the saucer's 9 N)."""
+RIM_POSTURES = ("precision", "tripod")
+"""Mapped postures that become the hand's rim pinch on an object pinched at its rim."""
 RIM_ABOVE_M = 0.08
 """A rim pinch's hand comes down beside the edge from this high (m) over where it slides in."""
-RIM_LIFT_M = 0.002
+RIM_LIFT_M = 0.0005
 """How far (m) a rim pinch's fingertips are raised off where they came down before sliding in
 under the rim: the rim pose leaves them 0.3 mm over the support, and a saucer's edge stands
 about 2.7 mm above their tops (assets/objects/hh_saucer.xml)."""
@@ -191,28 +199,41 @@ def backed_off(hand: Pose, back: float, up: float) -> Pose:
 
 
 def pick(tp: TrialPlanner, action: PickPlace, obj: Pose, yaw_symmetry: int = 1,
-         closing_yaw: float | None = None, rim_radius: float | None = None) -> Pose:  # fmt: skip
+         closing_yaw: float | None = None, rim: ObjectGrasp | None = None
+         ) -> tuple[Pose, str]:  # fmt: skip
     """Drive to the object's support, pre-shape, approach (guarded), grasp, retract, carry.
     Returns the grasp used (the TCP in the object's frame: one of :func:`grasp_variants`, or of
-    :func:`rim_variants` for a precision grasp of an object pinched at its rim, ``rim_radius``
-    being the fingertips' radius there: the hand then comes down beside the edge and slides
-    in, both guarded)."""
+    :func:`rim_variants`) and the posture the hand closed to.
+
+    ``rim``: the object's model where the hand pinches it at its rim (a plate, a saucer). A
+    precision grasp of it is then the hand's rim pinch: the hand comes down beside the edge and
+    slides in, both guarded, and closes to the model's rim posture. The mapping (§4) decides
+    how many virtual fingers oppose the thumb and where on the rim; how the Barrett's three
+    fingers make a rim pinch is the hand's: the person's saucer tripod, mapped to two groups,
+    closed F1 and F2 side by side (``precision``) and the saucer turned out between them on
+    the lift (seed 6161, every trial); spread apart under the rim (``tripod``, F1 and F2 still
+    one group against F3) it was carried to the table."""
     support = tp.room.support_under(obj.pos[:2])
     tp.joint_move("tuck", tp.tuck)
     failures = []
-    rim = rim_radius is not None and action.posture in ("precision", "tripod")
-    posture = action.posture
-    if rim:
+    rim_pinch = rim is not None and action.posture in RIM_POSTURES
+    posture = rim.grasp if rim is not None and rim_pinch else action.posture
+    if rim is not None and rim_pinch:
         flange = site_in_tcp(tp.robot.name, "ft")
-        variants = rim_variants(action, posture, float(rim_radius), yaw_symmetry, flange)
+        variants = rim_variants(action, posture, rim.size, yaw_symmetry, flange)
     else:
         site = TURN_SITES.get(action.posture)
         centre = site_in_tcp(tp.robot.name, site).pos if site is not None else None
-        variants = grasp_variants(action, yaw_symmetry, closing_yaw, centre)
+        # An object put down onto another (a cup onto its saucer) is taken high first: the
+        # circular wrap's fingertips reach to the cup's foot and struck the saucer's rim as the
+        # cup was put in it (13-36 N, 9-24 saucer weights; seed 6161).
+        onto_object = action.target not in tp.room.supports
+        raises = GRASP_RAISES_M[::-1] if onto_object else GRASP_RAISES_M
+        variants = grasp_variants(action, yaw_symmetry, closing_yaw, centre, raises)
     for rel, approach in variants:
         grasp = obj @ rel
         a = obj.rotation @ approach
-        if rim:
+        if rim_pinch:
             beside = Pose(grasp.pos - a * RIM_SLIDE, grasp.quat)
             pre = Pose(beside.pos + (0.0, 0.0, RIM_ABOVE_M), grasp.quat)
             lift = Pose(grasp.pos + (0.0, 0.0, LIFT_UP_M), grasp.quat)
@@ -233,7 +254,7 @@ def pick(tp: TrialPlanner, action: PickPlace, obj: Pose, yaw_symmetry: int = 1,
     tp.joint_move("to pre-grasp", qs[0])
     motion = tp.motion()
     tp._add(rules.settle(motion, tp.q_arm))
-    if rim:
+    if rim_pinch:
         # Down beside the edge, guarded: where the fingertips touch the support first (the
         # support is higher than believed) the guard stops them there; then off it by
         # RIM_LIFT_M (the executor starts each segment where the arm stopped, so the move is
@@ -244,7 +265,8 @@ def pick(tp: TrialPlanner, action: PickPlace, obj: Pose, yaw_symmetry: int = 1,
         tp._add(motion.line("off the support", tp.q_arm, beside, off, LIFT_SPEED_M_S))
         tp._add(rules.settle(motion, tp.q_arm))
         inside = Pose(grasp.pos + (0.0, 0.0, RIM_LIFT_M), grasp.quat)
-        tp._add(rules.approach(motion, tp.q_arm, off, inside, name="slide under the rim"))
+        tp._add(rules.approach(motion, tp.q_arm, off, inside, name="slide under the rim",
+                               threshold=RIM_SLIDE_FORCE_N))
     else:
         straddle = pre_grasp_distance(rel, approach) - PRE_GRASP_M
         tp._add(rules.approach(motion, tp.q_arm, pre, grasp, straddle))
@@ -256,12 +278,12 @@ def pick(tp: TrialPlanner, action: PickPlace, obj: Pose, yaw_symmetry: int = 1,
     tp._add(motion.line("lift", tp.q_arm, grasp, up, LIFT_SPEED_M_S))
     tp._add(motion.line("lift back", tp.q_arm, up, lift))
     tp.carry("carry", lift)
-    return rel
+    return rel, posture
 
 
 def place(tp: TrialPlanner, action: PickPlace, grasp_in_object: Pose, yaw_symmetry: int = 1,
           follow_transfer: bool = True, guarded: bool = True, chunked: bool = True,
-          ) -> None:  # fmt: skip
+          posture: str | None = None) -> None:  # fmt: skip
     """Drive to the target support, follow the chunked transfer, lower (guarded), open,
     retract, tuck. A round object may be put down turned about its axis (the hand then comes
     from where the robot can stand)."""
@@ -277,6 +299,8 @@ def place(tp: TrialPlanner, action: PickPlace, grasp_in_object: Pose, yaw_symmet
     else:
         raise PlanningError(f"no support {action.target!r} in the room map")
     demo_goal = frame @ action.place_in_support
+    # What is already put down, but what this object goes on, the arm keeps clear of.
+    neighbours = tuple(n for n in tp.placed if n != action.target)
     turns = _turns(OBJECT_TURNS) if yaw_symmetry == 0 else [0.0]
     failures = []
     options = [(yaw, follow) for follow in dict.fromkeys((follow_transfer, False)) for yaw in turns]
@@ -288,7 +312,8 @@ def place(tp: TrialPlanner, action: PickPlace, grasp_in_object: Pose, yaw_symmet
         waypoints = transfer_waypoints(action, frame, above, chunked) if follow else []
         poses = [*(p for p, _ in waypoints), above, hand, release]
         try:
-            base, qs = tp.base_for(support, poses, tp.q_arm, max_tries=BASE_TRIES)
+            base, qs = tp.base_for(support, poses, tp.q_arm, max_tries=BASE_TRIES,
+                                   clear_of=neighbours)
             break
         except PlanningError as exc:
             failures.append(str(exc))
@@ -297,20 +322,31 @@ def place(tp: TrialPlanner, action: PickPlace, grasp_in_object: Pose, yaw_symmet
     if follow_transfer and not follow:  # the demonstrated transfer is out of reach: straight in
         tp.info["transfers_dropped"] = tp.info.get("transfers_dropped", 0.0) + 1.0
     tp.drive(f"drive to {support.name}", base)
-    tp.joint_move("to transfer", qs[0], check=False)
-    motion = tp.motion()
-    start = poses[0]
-    for i, (point, speed) in enumerate(waypoints[1:] + [(above, rules.MOVE_SPEED_M_S)]):
-        if np.linalg.norm(point.pos - start.pos) < 1e-3:
-            continue
-        tp._add(motion.line(f"transfer {i + 1}", tp.q_arm, start, point, speed))
-        start = point
-    if guarded:
-        tp._add(rules.settle(motion, tp.q_arm))
-        tp._add(rules.place(motion, tp.q_arm, above, hand))
-    else:
-        tp._add(motion.line("put down", tp.q_arm, above, hand))
-    tp.hand(rules.release(posture=pre_posture(tp.robot, action.posture)))
+    # In to the transfer's start keeping the load's tilt; where the arm then cannot follow the
+    # transfer's lines from the posture that move ended in, again ending at the planned one.
+    mark = tp.mark()
+    for exact in (False, True):
+        try:
+            tp.loaded_move("to transfer", qs[0], exact=exact)
+            motion = tp.motion()
+            start = poses[0]
+            for i, (point, speed) in enumerate(waypoints[1:] + [(above, rules.MOVE_SPEED_M_S)]):
+                if np.linalg.norm(point.pos - start.pos) < 1e-3:
+                    continue
+                tp._add(motion.line(f"transfer {i + 1}", tp.q_arm, start, point, speed))
+                start = point
+            if guarded:
+                tp._add(rules.settle(motion, tp.q_arm))
+                tp._add(rules.place(motion, tp.q_arm, above, hand))
+            else:
+                tp._add(motion.line("put down", tp.q_arm, above, hand))
+            break
+        except PlanningError:
+            if exact:
+                raise
+            tp.rollback(mark)
+    held = posture or action.posture
+    tp.hand(rules.release(posture=pre_posture(tp.robot, held)))
     tp.carrying = None
     tp._add(motion.line("retract", tp.q_arm, hand, release))
     tp.placed[action.object] = goal_obj

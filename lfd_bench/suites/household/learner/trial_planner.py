@@ -79,6 +79,11 @@ SEED_ROT_M = 0.1
 """Metres of position error one radian of orientation error counts as when seeds are ranked."""
 BASE_TRIES = 30
 """Base poses tried per grasp (or put-down) variant before the next variant."""
+NEIGHBOUR_CLEARANCE_M = 0.03
+"""Clearance (m) the open hand keeps from crockery already put down, at every pose of a
+put-down: at 1 cm the opening fingers of the saucer's rim pinch still struck the plate's rim
+beside it (34 N, 8.6 weights; seed 6161, trial 6): the hand stops a few millimetres off its
+plan where the guard ends the put-down, and the fingers sweep on opening."""
 REACH_MARGIN_M = 0.02
 """The reach test keeps the wrist this much inside the stretched arm's length."""
 
@@ -177,6 +182,16 @@ class TrialPlanner:
         if isinstance(segment, ArmSegment | GuardedSegment):
             self.q = segment.q[-1].copy()
 
+    def mark(self) -> tuple[int, np.ndarray]:
+        """Where the plan stands (segments so far, plan vector), for :meth:`rollback`."""
+        return len(self.segments), self.q.copy()
+
+    def rollback(self, mark: tuple[int, np.ndarray]) -> None:
+        """Drop the segments added since ``mark`` (an alternative is tried instead)."""
+        n, q = mark
+        del self.segments[n:]
+        self.q = q.copy()
+
     @property
     def q_arm(self) -> np.ndarray:
         return self.q[self.nb :].copy()
@@ -209,10 +224,13 @@ class TrialPlanner:
 
     # -- reaching ----------------------------------------------------------------------------
 
-    def reach(self, base: np.ndarray, poses: Sequence[Pose], q_init: np.ndarray
-              ) -> list[np.ndarray] | None:  # fmt: skip
+    def reach(self, base: np.ndarray, poses: Sequence[Pose], q_init: np.ndarray,
+              clear_of: tuple[str, ...] = ()) -> list[np.ndarray] | None:  # fmt: skip
         """The arm's joints at each hand pose with the base at ``base`` (map frame), each
-        warm-started from the last, or None where one is out of reach or collides."""
+        warm-started from the last, or None where one is out of reach or collides.
+        ``clear_of``: objects (the crockery already put down) the arm must keep
+        :data:`ARM_CLEARANCE_M` from at every pose, not only at the first: putting the saucer
+        down beside the plate, F1 pressed the plate's rim with 34 N (8.7 weights, seed 6161)."""
         if not self._within_reach(base, poses):
             self._why["out of the arm's reach"] += 1
             return None
@@ -239,7 +257,23 @@ class TrialPlanner:
         if not self._arm_free(base, qs[0]):
             self._why["arm collides at the first hand pose"] += 1
             return None
+        if clear_of and any(self._touches(base, q, clear_of) for q in qs[1:]):
+            self._why[f"the arm would touch {', '.join(clear_of)}"] += 1
+            return None
         return qs
+
+    def _touches(self, base: np.ndarray, q_arm: np.ndarray, names: tuple[str, ...]) -> bool:
+        """Does the arm at ``q_arm`` (base at ``base``, the hand open) come within
+        :data:`NEIGHBOUR_CLEARANCE_M` of one of the named objects?"""
+        qpos = self.qpos.copy()
+        qpos[self.base_qadr] = base
+        checker = self._furnished(
+            _checker(self.model, tuple(int(a) for a in self.arm_qadr), NEIGHBOUR_CLEARANCE_M)
+        )
+        checker.set_reference(qpos)
+        prefixes = tuple(f"{n}/" for n in names)
+        return any(a.startswith(prefixes) or b.startswith(prefixes)
+                   for a, b, _ in checker.contacts(q_arm))  # fmt: skip
 
     def _best_seed(self, pose: Pose, seeds: Sequence[np.ndarray]) -> np.ndarray:
         """The seed whose first :data:`SEED_ITERS` IK iterations get the hand nearest ``pose``
@@ -305,8 +339,10 @@ class TrialPlanner:
         return checker.is_free(q_arm)
 
     def base_for(self, support: Support, poses: Sequence[Pose], q_init: np.ndarray,
-                 max_tries: int = 40) -> tuple[np.ndarray, list[np.ndarray]]:  # fmt: skip
-        """A base pose beside ``support`` from which the arm reaches every hand pose."""
+                 max_tries: int = 40, clear_of: tuple[str, ...] = ()
+                 ) -> tuple[np.ndarray, list[np.ndarray]]:  # fmt: skip
+        """A base pose beside ``support`` from which the arm reaches every hand pose (clear of
+        ``clear_of``, :meth:`reach`)."""
         sweet = self._sweet_spot()
         _, wrist_back, _, _ = arm_geometry(self.robot.name)
         # The wrists, not the TCPs, say where the base must stand: a hand held level puts its
@@ -320,7 +356,7 @@ class TrialPlanner:
                 targets,
                 space,
                 sweet,
-                lambda b: self._reach_by_drive(b, poses, q_init),
+                lambda b: self._reach_by_drive(b, poses, q_init, clear_of),
                 max_tries=max_tries,
             )
         except PlanningError as exc:
@@ -328,13 +364,13 @@ class TrialPlanner:
             raise PlanningError(f"{exc} ({why})") from None
         return pose, qs  # type: ignore[return-value]
 
-    def _reach_by_drive(self, base: np.ndarray, poses: Sequence[Pose], q_init: np.ndarray
-                        ) -> list[np.ndarray] | None:  # fmt: skip
+    def _reach_by_drive(self, base: np.ndarray, poses: Sequence[Pose], q_init: np.ndarray,
+                        clear_of: tuple[str, ...] = ()) -> list[np.ndarray] | None:  # fmt: skip
         """:meth:`reach`, and only where the base can drive there from where it stands with
         the arm as it is now (the tucked arm, or the arm carrying a load): the drive is checked
         in 3D, so a base pose beside a wall the arm would sweep into is passed over for the
         next instead of failing the plan."""
-        qs = self.reach(base, poses, q_init)
+        qs = self.reach(base, poses, q_init, clear_of)
         if qs is None:
             return None
         try:
@@ -469,11 +505,23 @@ class TrialPlanner:
         raise PlanningError("no arm pose carries the load over the platform")
 
     def carry(self, name: str, hand_world: Pose) -> None:
-        """Bring the held load in over the platform (:meth:`carry_pose`): a straight TCP move
-        at :data:`CARRY_SPEED_M_S`, the tilt kept all the way; a joint move where the line has
-        no IK solution. A joint move turns the hand however the joints interpolate: a plate
-        pinched at its rim was tipped out of the fingers half way (seed 777, trial 4)."""
-        q_goal = self.carry_pose(hand_world)
+        """Bring the held load in over the platform (:meth:`carry_pose`, :meth:`loaded_move`);
+        the arm ends exactly at the carry pose, which the drives are checked with."""
+        self.loaded_move(name, self.carry_pose(hand_world), exact=True)
+
+    def loaded_move(self, name: str, q_goal: np.ndarray, exact: bool = False) -> None:
+        """Move a held load to the arm joints ``q_goal``: a straight TCP move at
+        :data:`CARRY_SPEED_M_S` (the hand's orientation interpolated, a level load kept
+        level), then the rest in joint space; all in joint space where the line has no IK
+        solution. A joint move turns the hand however the joints interpolate: a plate pinched
+        at its rim was tipped out of the fingers half way to the carry pose (seed 777, trial
+        4), a saucer on the way to the table's transfer (seed 6161, trial 0). The line's IK
+        may end with the elbow elsewhere than ``q_goal``'s (the arm is redundant), and parked
+        beside the table that elbow hit it: hence the joint-space rest, about the same hand
+        pose, where ``exact`` (the arm must end at ``q_goal``) or where the line's end is not
+        clear of the scene. That rest can be a long swing of the joints, and a saucer swung
+        out of the hand in it at the table (seed 6161, trial 0): without ``exact`` a clear
+        end of the line is kept."""
         self._reference(self.belief)
         start = self.planner.forward(self.q_arm)
         goal = self.planner.forward(q_goal)
@@ -481,9 +529,9 @@ class TrialPlanner:
             self._add(self.motion().line(name, self.q_arm, start, goal, CARRY_SPEED_M_S))
         except PlanningError:
             pass
-        # The line's IK may end with the elbow elsewhere than the carry pose's (the arm is
-        # redundant), parked beside the table then it hit it: the last stretch in joint space,
-        # about the same hand pose.
+        else:
+            if not exact and self._arm_free(self.belief, self.q_arm):
+                return
         self.joint_move(name, q_goal, check=False)
 
     def plan(self) -> Plan:
