@@ -667,3 +667,71 @@ def test_a_carried_load_comes_in_over_the_platform_as_level_as_it_was_lifted():
         assert tp.robot_free(tp.belief, q)
         reach = lambda p: np.hypot(*(base.inverse() @ p).pos[:2])  # noqa: E731
         assert reach(held) < reach(lift)
+
+
+def test_a_rim_objects_precision_grasp_becomes_the_hands_rim_pinch():
+    """A mapped precision or tripod grasp of the plate or the saucer closes to the rim pinch
+    the object's model names (the saucer's tripod, F1 and F2 spread under its rim); a power
+    grasp of them, and any grasp of an object not pinched at its rim, is left as mapped."""
+    from lfd_bench.suites.household.learner.pick_place import rim_pinch_posture
+    from lfd_bench.suites.household.learner.program import PickPlace
+    from lfd_bench.suites.household.robot import OBJECT_GRASPS
+
+    def action(posture: str) -> PickPlace:
+        return PickPlace.from_dict({**_glass_action().to_dict(), "posture": posture})
+
+    assert rim_pinch_posture(action("precision"), OBJECT_GRASPS["hh_saucer"]) == "tripod"
+    assert rim_pinch_posture(action("tripod"), OBJECT_GRASPS["hh_plate"]) == "precision"
+    assert rim_pinch_posture(action("circular"), OBJECT_GRASPS["hh_saucer"]) is None
+    assert rim_pinch_posture(action("precision"), None) is None
+
+
+def test_a_cup_for_its_saucer_is_grasped_high_first():
+    """The raised grasp first where the object goes onto another (the cup's fingertips must
+    clear the saucer's rim), the demonstrated height first otherwise."""
+    from lfd_bench.suites.household.learner.pick_place import GRASP_RAISES_M, grasp_variants
+
+    act = _glass_action()
+    low = grasp_variants(act, 1)[0][0]
+    high = grasp_variants(act, 1, raises=GRASP_RAISES_M[::-1])[0][0]
+    assert high.pos[2] - low.pos[2] == pytest.approx(max(GRASP_RAISES_M) - min(GRASP_RAISES_M))
+
+
+def test_the_open_hand_keeps_clear_of_crockery_already_put_down():
+    """``reach(clear_of=...)``'s check: a glass put down amid the tucked open fingers counts as
+    touched, the same glass 0.7 m aside does not, and an object not named never does."""
+    from lfd_bench.geometry import yaw_quat
+    from lfd_bench.harness.trial import perceived_qpos, prepare
+    from lfd_bench.learners.base import PlanningContext
+    from lfd_bench.perception.localize import get_perception
+    from lfd_bench.sim.scene import scene_for
+    from lfd_bench.suites.household.learner.learner import TrialPlanner
+    from lfd_bench.tasks import get_task
+
+    task = get_task("household/lay-table-v1")
+    scene = scene_for(task.id)
+    prepare(scene, 13)
+    est = get_perception("oracle", 0.0, 0.0).localize(scene, np.random.default_rng(13))
+    ctx = PlanningContext(task, scene.arm_q(), scene.model.opt.timestep, model=scene.model,
+                          qpos=perceived_qpos(scene, est))  # fmt: skip
+    tp = TrialPlanner(ctx, np.random.default_rng(13), est)
+    tp._reference(tp.belief)
+    tcp = tp.planner.forward(tp.tuck)
+    under_hand = Pose(tcp.pos - (0.0, 0.0, 0.1), yaw_quat(0.0))  # its rim amid the open fingers
+    tp.put("glass", under_hand)
+    assert tp._touches(tp.belief, tp.tuck, ("glass",))
+    assert not tp._touches(tp.belief, tp.tuck, ("plate",))
+    tp.put("glass", Pose(under_hand.pos + (0.5, 0.5, 0.0), yaw_quat(0.0)))  # aside
+    assert not tp._touches(tp.belief, tp.tuck, ("glass",))
+
+
+def test_base_poses_come_from_a_side_with_room_in_front_of_it():
+    """Targets at the back of the counter are nearest its wall side, where no base can stand:
+    the poses then come from its front (the room's side), not none at all."""
+    from lfd_bench.suites.household.learner.mobile import base_candidates
+
+    space = FreeSpace(ROOM, radius=0.3, inside=MapRect(0.0, 0.0, 2.5, 2.0))
+    back = np.array([[0.9, 1.9]])  # nearer the counter's north (wall) side than its front
+    poses = base_candidates(COUNTER, back, space, np.array([0.6, 0.0]))
+    assert poses, "no base pose"
+    assert all(p[1] < COUNTER.cy - COUNTER.hy for p in poses), "a pose behind the counter"

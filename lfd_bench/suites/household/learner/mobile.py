@@ -362,20 +362,25 @@ def sideways_speed(t: np.ndarray, poses: np.ndarray) -> np.ndarray:
 
 def _nearest_side(rect: MapRect, point: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
     """The side of ``rect`` nearest ``point``: its midpoint, outward normal and half length."""
+    return _sides_by_nearness(rect, point)[0]
+
+
+def _sides_by_nearness(rect: MapRect, point: np.ndarray
+                       ) -> list[tuple[np.ndarray, np.ndarray, float]]:  # fmt: skip
+    """The four sides of ``rect`` (midpoint, outward normal, half length), the one ``point`` is
+    least behind first."""
     c, s = np.cos(rect.yaw), np.sin(rect.yaw)
     ax, ay = np.array([c, s]), np.array([-s, c])
     sides = [(ax, rect.hx, rect.hy), (-ax, rect.hx, rect.hy), (ay, rect.hy, rect.hx),
              (-ay, rect.hy, rect.hx)]  # fmt: skip
     centre = np.array([rect.cx, rect.cy])
-    best = None
-    for normal, depth, half in sides:
+    scored = []
+    for k, (normal, depth, half) in enumerate(sides):
         mid = centre + normal * depth
         gap = float((np.asarray(point) - mid) @ normal)
-        score = -gap  # the side the point is least behind (nearest the open room)
-        if best is None or score < best[0]:
-            best = (score, mid, normal, half)
-    assert best is not None
-    return best[1], best[2], best[3]
+        scored.append((-gap, k, mid, normal, half))  # least behind (nearest the open room)
+    scored.sort(key=lambda item: (item[0], item[1]))
+    return [(mid, normal, half) for _, _, mid, normal, half in scored]
 
 
 def base_candidates(
@@ -389,10 +394,20 @@ def base_candidates(
     every obstacle, best first: the targets' centre nearest the arm's sweet spot (a point in
     the base frame where the arm reaches comfortably)."""
     centre = np.mean(np.asarray(targets_xy, dtype=float).reshape(-1, 2), axis=0)
-    if side is None:
-        mid, normal, _ = _nearest_side(furniture, centre)
-    else:
-        mid, normal = side
+    if side is not None:
+        return _side_candidates(side[0], side[1], centre, space, sweet_spot)
+    # The nearest side with room in front of it: a box at the back of the counter has its
+    # wrist targets nearer the wall side, where no base can stand (seed 7373, every trial).
+    for mid, normal, _ in _sides_by_nearness(furniture, centre):
+        found = _side_candidates(mid, normal, centre, space, sweet_spot)
+        if found:
+            return found
+    return []
+
+
+def _side_candidates(mid: np.ndarray, normal: np.ndarray, centre: np.ndarray, space: FreeSpace,
+                     sweet_spot: np.ndarray) -> list[np.ndarray]:  # fmt: skip
+    """:func:`base_candidates` along one side (midpoint ``mid``, outward ``normal``)."""
     along = np.array([-normal[1], normal[0]])
     foot = mid + along * float((centre - mid) @ along)  # the targets' centre, on the side
     face = float(np.arctan2(-normal[1], -normal[0]))

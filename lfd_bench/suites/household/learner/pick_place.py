@@ -151,6 +151,14 @@ under the rim: the rim pose leaves them 0.3 mm over the support, and a saucer's 
 about 2.7 mm above their tops (assets/objects/hh_saucer.xml)."""
 
 
+def rim_pinch_posture(action: PickPlace, rim: ObjectGrasp | None) -> str | None:
+    """The hand's rim pinch posture (the object model's) for a mapped precision or tripod
+    grasp of an object pinched at its rim; None for any other grasp or object (:func:`pick`)."""
+    if rim is None or action.posture not in RIM_POSTURES:
+        return None
+    return rim.grasp
+
+
 def rim_variants(action: PickPlace, posture: str, tip_radius: float, yaw_symmetry: int,
                  flange_in_tcp: Pose) -> list[tuple[Pose, np.ndarray]]:  # fmt: skip
     """A precision grasp of a flat round object (a plate, a saucer) as the robot's rim pinch
@@ -216,8 +224,9 @@ def pick(tp: TrialPlanner, action: PickPlace, obj: Pose, yaw_symmetry: int = 1,
     support = tp.room.support_under(obj.pos[:2])
     tp.joint_move("tuck", tp.tuck)
     failures = []
-    rim_pinch = rim is not None and action.posture in RIM_POSTURES
-    posture = rim.grasp if rim is not None and rim_pinch else action.posture
+    pinch = rim_pinch_posture(action, rim)
+    rim_pinch = pinch is not None
+    posture = pinch or action.posture
     if rim is not None and rim_pinch:
         flange = site_in_tcp(tp.robot.name, "ft")
         variants = rim_variants(action, posture, rim.size, yaw_symmetry, flange)
