@@ -445,8 +445,10 @@ class TrialPlanner:
         if check:
             qpos = self.qpos.copy()
             qpos[self.base_qadr] = self.belief
+            ignore = () if self.carrying is None else (self.carrying,)
             checker = self._furnished(
-                _checker(self.model, tuple(int(a) for a in self.arm_qadr), ARM_CLEARANCE_M)
+                _checker(self.model, tuple(int(a) for a in self.arm_qadr), ARM_CLEARANCE_M,
+                         ignore)  # fmt: skip
             )
             checker.set_reference(qpos)
             if not checker.is_free(start):  # the hand leaving what it just let go of
@@ -532,7 +534,11 @@ class TrialPlanner:
         else:
             if not exact and self._arm_free(self.belief, self.q_arm):
                 return
-        self.joint_move(name, q_goal, check=False)
+        # Checked: from the line's end the joints may have a long way to the carry pose, and
+        # unchecked the arm struck its own platform on the way and stayed there, every later
+        # segment then starting from where it stuck (seed 7373, trial 3: the saucer put down
+        # 50 cm above the table, and let fall).
+        self.joint_move(name, q_goal)
 
     def plan(self) -> Plan:
         return Plan(tuple(self.segments), dict(self.info))
