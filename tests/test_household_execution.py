@@ -491,27 +491,33 @@ def test_the_base_never_stands_outside_the_rooms_walls() -> None:
     assert inside.free(np.array([[0.0, 0.0]])).all()
 
 
+def _trial_planner(seed: int):  # noqa: ANN202 - a TrialPlanner
+    """A lay-table trial's planner at its start (trial ``seed``, oracle perception)."""
+    from lfd_bench.harness.trial import perceived_qpos, prepare
+    from lfd_bench.learners.base import PlanningContext
+    from lfd_bench.perception.localize import get_perception
+    from lfd_bench.sim.scene import scene_for
+    from lfd_bench.suites.household.learner.learner import TrialPlanner
+    from lfd_bench.tasks import get_task
+
+    task = get_task("household/lay-table-v1")
+    scene = scene_for(task.id)
+    prepare(scene, seed)
+    est = get_perception("oracle", 0.0, 0.0).localize(scene, np.random.default_rng(seed))
+    ctx = PlanningContext(task, scene.arm_q(), scene.model.opt.timestep, model=scene.model,
+                          qpos=perceived_qpos(scene, est))  # fmt: skip
+    return TrialPlanner(ctx, np.random.default_rng(seed), est)
+
+
 def test_a_processes_first_reach_plans_as_every_later_one():
     """The IK seeds are computed once per process and set the arm planner's reference on the
     way: computed inside the first reach test, after its base was set, they made that first
     test solve for a base elsewhere (a worker's first trial planned differently)."""
     from collections import Counter
 
-    from lfd_bench.harness.trial import perceived_qpos, prepare
-    from lfd_bench.learners.base import PlanningContext
-    from lfd_bench.perception.localize import get_perception
-    from lfd_bench.sim.scene import scene_for
     from lfd_bench.suites.household.learner.arm_model import ik_seeds
-    from lfd_bench.suites.household.learner.learner import TrialPlanner
-    from lfd_bench.tasks import get_task
 
-    task = get_task("household/lay-table-v1")
-    scene = scene_for(task.id)
-    prepare(scene, 11)
-    est = get_perception("oracle", 0.0, 0.0).localize(scene, np.random.default_rng(11))
-    ctx = PlanningContext(task, scene.arm_q(), scene.model.opt.timestep, model=scene.model,
-                          qpos=perceived_qpos(scene, est))  # fmt: skip
-    tp = TrialPlanner(ctx, np.random.default_rng(11), est)
+    tp = _trial_planner(11)
     down = mat_to_quat(np.array([[1.0, 0, 0], [0, -1, 0], [0, 0, -1]]))
     poses = [Pose(np.array([0.36, 1.5, 1.08]), down), Pose(np.array([0.36, 1.5, 1.0]), down)]
     base, _ = tp.base_for(tp.room.supports["counter"], poses, tp.tuck)
@@ -640,20 +646,8 @@ def test_a_carried_load_comes_in_over_the_platform_as_level_as_it_was_lifted():
     (a level load stays level), is clear of robot and scene, and brings the hand in nearer
     the base's axis."""
     from lfd_bench.geometry import yaw_quat
-    from lfd_bench.harness.trial import perceived_qpos, prepare
-    from lfd_bench.learners.base import PlanningContext
-    from lfd_bench.perception.localize import get_perception
-    from lfd_bench.sim.scene import scene_for
-    from lfd_bench.suites.household.learner.learner import TrialPlanner
-    from lfd_bench.tasks import get_task
 
-    task = get_task("household/lay-table-v1")
-    scene = scene_for(task.id)
-    prepare(scene, 12)
-    est = get_perception("oracle", 0.0, 0.0).localize(scene, np.random.default_rng(12))
-    ctx = PlanningContext(task, scene.arm_q(), scene.model.opt.timestep, model=scene.model,
-                          qpos=perceived_qpos(scene, est))  # fmt: skip
-    tp = TrialPlanner(ctx, np.random.default_rng(12), est)
+    tp = _trial_planner(12)
     tp._reference(tp.belief)
     base = Pose(np.array([*tp.belief[:2], 0.0]), yaw_quat(tp.belief[2]))
     tilted = Pose(np.zeros(3), mat_to_quat(np.array([[1.0, 0, 0], [0, -1, 0], [0, 0, -1]])))
@@ -701,20 +695,8 @@ def test_the_open_hand_keeps_clear_of_crockery_already_put_down():
     """``reach(clear_of=...)``'s check: a glass put down amid the tucked open fingers counts as
     touched, the same glass 0.7 m aside does not, and an object not named never does."""
     from lfd_bench.geometry import yaw_quat
-    from lfd_bench.harness.trial import perceived_qpos, prepare
-    from lfd_bench.learners.base import PlanningContext
-    from lfd_bench.perception.localize import get_perception
-    from lfd_bench.sim.scene import scene_for
-    from lfd_bench.suites.household.learner.learner import TrialPlanner
-    from lfd_bench.tasks import get_task
 
-    task = get_task("household/lay-table-v1")
-    scene = scene_for(task.id)
-    prepare(scene, 13)
-    est = get_perception("oracle", 0.0, 0.0).localize(scene, np.random.default_rng(13))
-    ctx = PlanningContext(task, scene.arm_q(), scene.model.opt.timestep, model=scene.model,
-                          qpos=perceived_qpos(scene, est))  # fmt: skip
-    tp = TrialPlanner(ctx, np.random.default_rng(13), est)
+    tp = _trial_planner(13)
     tp._reference(tp.belief)
     tcp = tp.planner.forward(tp.tuck)
     under_hand = Pose(tcp.pos - (0.0, 0.0, 0.1), yaw_quat(0.0))  # its rim amid the open fingers

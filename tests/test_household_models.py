@@ -16,7 +16,6 @@ while an open hand lifts nothing.
 from __future__ import annotations
 
 import copy
-
 import os
 
 os.environ.setdefault("MUJOCO_GL", "egl")
@@ -38,10 +37,10 @@ from lfd_bench.suites.household.robot import (  # noqa: E402
     HAND_ACTUATORS,
     HAND_POSTURES,
     LASER_ANGLES,
-    POSTURE_FORCE_LIMITS,
     LASER_POS,
     LASER_SITES,
     OBJECT_GRASPS,
+    POSTURE_FORCE_LIMITS,
     TOUCH_SENSORS,
     laser_ranges,
     object_grasp_pose,
