@@ -147,8 +147,10 @@ RIM_ABOVE_M = 0.08
 """A rim pinch's hand comes down beside the edge from this high (m) over where it slides in."""
 RIM_LIFT_M = 0.0005
 """How far (m) a rim pinch's fingertips are raised off where they came down before sliding in
-under the rim: the rim pose leaves them 0.3 mm over the support, and a saucer's edge stands
-about 2.7 mm above their tops (assets/objects/hh_saucer.xml)."""
+under the rim: off the support, so the slide does not start with the counter's friction on
+the wrist; and little, since under a rim the fingertips have 2-3 mm (the rim pose leaves them
+0.3 mm over the support): raised 2 mm they caught the plate's sloping rim and pushed the plate
+1.4 cm along the counter (seed 6161)."""
 
 
 def rim_pinch_posture(action: PickPlace, rim: ObjectGrasp | None) -> str | None:
