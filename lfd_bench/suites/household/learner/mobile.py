@@ -360,11 +360,6 @@ def sideways_speed(t: np.ndarray, poses: np.ndarray) -> np.ndarray:
 # ------------------------------------------------------------------------------------------------
 
 
-def _nearest_side(rect: MapRect, point: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
-    """The side of ``rect`` nearest ``point``: its midpoint, outward normal and half length."""
-    return _sides_by_nearness(rect, point)[0]
-
-
 def _sides_by_nearness(rect: MapRect, point: np.ndarray
                        ) -> list[tuple[np.ndarray, np.ndarray, float]]:  # fmt: skip
     """The four sides of ``rect`` (midpoint, outward normal, half length), the one ``point`` is

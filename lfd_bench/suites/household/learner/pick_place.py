@@ -229,7 +229,8 @@ def pick(tp: TrialPlanner, action: PickPlace, obj: Pose, yaw_symmetry: int = 1,
     pinch = rim_pinch_posture(action, rim)
     rim_pinch = pinch is not None
     posture = pinch or action.posture
-    if rim is not None and rim_pinch:
+    if rim_pinch:
+        assert rim is not None  # a rim pinch needs the object's rim model
         flange = site_in_tcp(tp.robot.name, "ft")
         variants = rim_variants(action, posture, rim.size, yaw_symmetry, flange)
     else:
@@ -336,26 +337,13 @@ def place(tp: TrialPlanner, action: PickPlace, grasp_in_object: Pose, yaw_symmet
     # In to the transfer's start keeping the load's tilt; where the arm then cannot follow the
     # transfer's lines from the posture that move ended in, again ending at the planned one.
     mark = tp.mark()
-    for exact in (False, True):
-        try:
-            tp.loaded_move("to transfer", qs[0], exact=exact)
-            motion = tp.motion()
-            start = poses[0]
-            for i, (point, speed) in enumerate(waypoints[1:] + [(above, rules.MOVE_SPEED_M_S)]):
-                if np.linalg.norm(point.pos - start.pos) < 1e-3:
-                    continue
-                tp._add(motion.line(f"transfer {i + 1}", tp.q_arm, start, point, speed))
-                start = point
-            if guarded:
-                tp._add(rules.settle(motion, tp.q_arm))
-                tp._add(rules.place(motion, tp.q_arm, above, hand))
-            else:
-                tp._add(motion.line("put down", tp.q_arm, above, hand))
-            break
-        except PlanningError:
-            if exact:
-                raise
-            tp.rollback(mark)
+    try:
+        motion = _transfer_and_put_down(tp, qs[0], poses[0], waypoints, above, hand, guarded,
+                                        exact=False)  # fmt: skip
+    except PlanningError:
+        tp.rollback(mark)
+        motion = _transfer_and_put_down(tp, qs[0], poses[0], waypoints, above, hand, guarded,
+                                        exact=True)  # fmt: skip
     held = posture or action.posture
     tp.hand(rules.release(posture=pre_posture(tp.robot, held)))
     tp.carrying = None
@@ -363,6 +351,27 @@ def place(tp: TrialPlanner, action: PickPlace, grasp_in_object: Pose, yaw_symmet
     tp.placed[action.object] = goal_obj
     tp.put(action.object, goal_obj)
     tp.joint_move("tuck", tp.tuck)
+
+
+def _transfer_and_put_down(tp: TrialPlanner, q_start: np.ndarray, start: Pose,
+                           waypoints: list[tuple[Pose, float]], above: Pose, hand: Pose,
+                           guarded: bool, exact: bool) -> rules.ArmMotion:  # fmt: skip
+    """The load in to the transfer's start (:meth:`TrialPlanner.loaded_move`), along the
+    transfer's chunks to ``above`` and down to ``hand`` (guarded, or straight for the replay);
+    the motion planner used, for the retract."""
+    tp.loaded_move("to transfer", q_start, exact=exact)
+    motion = tp.motion()
+    for i, (point, speed) in enumerate(waypoints[1:] + [(above, rules.MOVE_SPEED_M_S)]):
+        if np.linalg.norm(point.pos - start.pos) < 1e-3:
+            continue
+        tp._add(motion.line(f"transfer {i + 1}", tp.q_arm, start, point, speed))
+        start = point
+    if guarded:
+        tp._add(rules.settle(motion, tp.q_arm))
+        tp._add(rules.place(motion, tp.q_arm, above, hand))
+    else:
+        tp._add(motion.line("put down", tp.q_arm, above, hand))
+    return motion
 
 
 def transfer_waypoints(action: PickPlace, frame: Pose, above: Pose, chunked: bool = True

@@ -265,12 +265,7 @@ class TrialPlanner:
     def _touches(self, base: np.ndarray, q_arm: np.ndarray, names: tuple[str, ...]) -> bool:
         """Does the arm at ``q_arm`` (base at ``base``, the hand open) come within
         :data:`NEIGHBOUR_CLEARANCE_M` of one of the named objects?"""
-        qpos = self.qpos.copy()
-        qpos[self.base_qadr] = base
-        checker = self._furnished(
-            _checker(self.model, tuple(int(a) for a in self.arm_qadr), NEIGHBOUR_CLEARANCE_M)
-        )
-        checker.set_reference(qpos)
+        checker = self._arm_checker(base, NEIGHBOUR_CLEARANCE_M)
         prefixes = tuple(f"{n}/" for n in names)
         return any(a.startswith(prefixes) or b.startswith(prefixes)
                    for a, b, _ in checker.contacts(q_arm))  # fmt: skip
@@ -309,11 +304,26 @@ class TrialPlanner:
         checker = self._robot_checker()
         return checker.is_free(np.concatenate([base, q_arm]))
 
+    @property
+    def _held(self) -> tuple[str, ...]:
+        """The object in the hand, if any: left out of the collision checks."""
+        return () if self.carrying is None else (self.carrying,)
+
     def _robot_checker(self) -> CollisionChecker:
-        ignore = () if self.carrying is None else (self.carrying,)
         qadr = tuple(int(a) for a in (*self.base_qadr, *self.arm_qadr))
-        checker = self._furnished(_checker(self.model, qadr, ROBOT_CLEARANCE_M, ignore))
+        checker = self._furnished(_checker(self.model, qadr, ROBOT_CLEARANCE_M, self._held))
         checker.set_reference(self.qpos)
+        return checker
+
+    def _arm_checker(self, base: np.ndarray, margin: float, ignore: tuple[str, ...] = ()
+                     ) -> CollisionChecker:  # fmt: skip
+        """A checker of the arm's joints with the base parked at ``base`` (map frame)."""
+        qpos = self.qpos.copy()
+        qpos[self.base_qadr] = base
+        checker = self._furnished(
+            _checker(self.model, tuple(int(a) for a in self.arm_qadr), margin, ignore)
+        )
+        checker.set_reference(qpos)
         return checker
 
     def _furnished(self, checker: CollisionChecker) -> CollisionChecker:
@@ -329,14 +339,8 @@ class TrialPlanner:
             m.body_quat[self._table_body] = yaw_quat(yaw)
         return checker
 
-    def _arm_free(self, base: np.ndarray, q_arm: np.ndarray, ignore: str | None = None) -> bool:
-        qpos = self.qpos.copy()
-        qpos[self.base_qadr] = base
-        checker = self._furnished(
-            _checker(self.model, tuple(int(a) for a in self.arm_qadr), ARM_CLEARANCE_M)
-        )
-        checker.set_reference(qpos)
-        return checker.is_free(q_arm)
+    def _arm_free(self, base: np.ndarray, q_arm: np.ndarray) -> bool:
+        return self._arm_checker(base, ARM_CLEARANCE_M).is_free(q_arm)
 
     def base_for(self, support: Support, poses: Sequence[Pose], q_init: np.ndarray,
                  max_tries: int = 40, clear_of: tuple[str, ...] = ()
@@ -443,14 +447,7 @@ class TrialPlanner:
             return
         path = np.stack([start, goal])
         if check:
-            qpos = self.qpos.copy()
-            qpos[self.base_qadr] = self.belief
-            ignore = () if self.carrying is None else (self.carrying,)
-            checker = self._furnished(
-                _checker(self.model, tuple(int(a) for a in self.arm_qadr), ARM_CLEARANCE_M,
-                         ignore)  # fmt: skip
-            )
-            checker.set_reference(qpos)
+            checker = self._arm_checker(self.belief, ARM_CLEARANCE_M, self._held)
             if not checker.is_free(start):  # the hand leaving what it just let go of
                 self.info["unchecked_moves"] = self.info.get("unchecked_moves", 0.0) + 1.0
             elif not checker.segment_free(start, goal, 0.05):
@@ -486,13 +483,13 @@ class TrialPlanner:
         was lifted, turned about the vertical if need be (:data:`CARRY_TURNS_RAD`: a level
         load stays level). The saucer's top grasp, held as lifted, put the wrist into the
         forearm at the tucked position and out of reach everywhere ahead of it (seed 4242)."""
+        # The seeds first: computed once per process, they move the planner's reference.
+        seeds = (self.q_arm, self.tuck, *ik_seeds(self.robot.name))
         self._reference(self.belief)
         tucked = self.planner.forward(self.tuck)
         base_pose = Pose(np.array([*self.belief[:2], 0.0]), yaw_quat(self.belief[2]))
         in_base = base_pose.inverse() @ hand_world
         tuck_in_base = base_pose.inverse() @ tucked
-        seeds = (self.q_arm, self.tuck, *ik_seeds(self.robot.name))
-        self._reference(self.belief)
         for offset in CARRY_OFFSETS:
             for turn in CARRY_TURNS_RAD:
                 quat = (Pose(np.zeros(3), yaw_quat(turn)) @ in_base).quat
