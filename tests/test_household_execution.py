@@ -23,6 +23,7 @@ from lfd_bench.suites.household.learner.localization import (
 from lfd_bench.suites.household.learner.mobile import (
     DriveLimits,
     FreeSpace,
+    base_candidates,
     choose_base_pose,
     plan_drive,
     sideways_speed,
@@ -158,6 +159,47 @@ def test_base_pose_at_the_counter_makes_the_grasp_reachable():
                          lambda b: None, max_tries=5)  # fmt: skip
 
 
+def test_base_poses_out_of_reach_do_not_use_up_the_tries():
+    """Ranked by a sweet spot in the plane, the first candidates can all fail the cheap reach
+    test (for a tall box at the back of the counter they stood too far back): it passes over
+    them, and the tries go to those it lets through (here only the row furthest back
+    reaches, ranked last)."""
+    space = FreeSpace(ROOM, radius=0.35)
+    targets = np.array([[0.4, 1.6]])
+    tried = []
+
+    def reach(base):
+        tried.append(base)
+        return "joints" if base[1] < 0.75 else None
+
+    with pytest.raises(PlanningError, match="from none of"):
+        choose_base_pose(COUNTER, targets, space, np.array([0.6, 0]), reach, max_tries=5)
+    tried.clear()
+    base, found = choose_base_pose(COUNTER, targets, space, np.array([0.6, 0]), reach,
+                                   max_tries=5, within=lambda b: b[1] < 0.75)  # fmt: skip
+    assert found == "joints" and base[1] < 0.75 and len(tried) == 1
+    with pytest.raises(PlanningError, match="out of the arm's reach"):
+        choose_base_pose(COUNTER, targets, space, np.array([0.6, 0]), reach,
+                         within=lambda b: False)  # fmt: skip
+
+
+def test_the_shelf_is_reached_from_its_open_side_only():
+    """A shelf inside a cupboard is reached through its open front (west), not over the side
+    panel nearest the item."""
+    from lfd_bench.suites.household.learner.room_map import room_map
+
+    shelf = room_map().supports["shelf"]
+    mid, normal = shelf.side()
+    assert np.allclose(normal, (-1.0, 0.0))
+    assert np.isclose(mid[0], shelf.rect.cx - shelf.rect.hx) and np.isclose(mid[1], shelf.rect.cy)
+    assert room_map().supports["counter"].side() is None
+    space = FreeSpace(room_map().obstacles, radius=0.35, inside=room_map().floor)
+    near_panel = np.array([[2.2, -0.5]])  # nearer the north panel than the open front
+    for pose in base_candidates(shelf.rect, near_panel, space, np.array([0.6, 0]),
+                                side=shelf.side()):  # fmt: skip
+        assert pose[0] < shelf.rect.cx - shelf.rect.hx, pose
+
+
 # ------------------------------------------------------------------------------------------------
 # Force rules.
 # ------------------------------------------------------------------------------------------------
@@ -194,6 +236,24 @@ def test_approach_and_place_are_guarded_on_the_wrist_sensor(motion):
     assert placed.threshold == rules.PLACE_FORCE_N
     g = rules.grasp("tripod")
     assert isinstance(g, HandSegment) and g.posture == "tripod"
+
+
+def test_a_cartesian_move_starts_and_ends_at_rest_on_its_ramp(motion):
+    """Timed at its 5 mm points, a line ran its first interval at that interval's mean speed
+    from the first step (the velocity feed-forward with it): a kick on the wrist that stopped
+    a put-down's guard at once with a heavy jar in hand. Sampled along the trapezoid, the TCP
+    speed in the first and last samples is what the ramp gives there."""
+    m, q = motion
+    down = mat_to_quat(np.array([[1.0, 0, 0], [0, -1, 0], [0, 0, -1]]))
+    start = Pose(np.array([0.6, 0.0, 1.05]), down)
+    goal = Pose(np.array([0.6, 0.0, 0.95]), down)
+    seg = m.line("down", m.planner.solve(start, q), start, goal, speed=0.05)
+    tcp = np.array([m.planner.forward(r[3:]).pos for r in seg.q])
+    speed = np.linalg.norm(np.diff(tcp, axis=0), axis=1) / np.diff(seg.t)
+    ramp = rules.CART_ACCEL_M_S2 * rules.TIME_STEP_S
+    assert speed[0] <= ramp and speed[-1] <= ramp, (speed[0], speed[-1], ramp)
+    assert speed.max() <= 0.05 * 1.02
+    assert np.linalg.norm(tcp[-1] - goal.pos) < 1e-3 and np.all(np.diff(seg.t) > 0)
 
 
 def test_transfer_is_chunked_by_direction_and_speed():

@@ -271,3 +271,24 @@ def test_impacts_are_logged_every_step_for_table_laid() -> None:
             scene.track_impacts()
         peaks[height] = impact_g(scene, "glass")
     assert peaks[0.002] < limit < peaks[0.03], peaks
+
+
+def test_a_stack_at_rest_loads_the_saucer_once_with_the_cup() -> None:
+    """The saucer under its cup bears its own weight and the cup's from the table, and the
+    cup's from the cup: one body at a time its peak is the table's push, (saucer + cup)
+    weights. Summed over bodies the cup counted twice, and a cup set down with care read as
+    a broken saucer."""
+    scene = _fresh(LAY)
+    _laid(scene)
+    mujoco.mj_forward(scene.model, scene.data)
+    for _ in range(SETTLE_STEPS):
+        mujoco.mj_step(scene.model, scene.data)
+    scene._peak_force[:] = 0.0  # the settling from the scripted poses
+    for _ in range(50):
+        mujoco.mj_step(scene.model, scene.data)
+        scene.track_impacts()
+    m, g = scene.model, -float(scene.model.opt.gravity[2])
+    w_saucer = float(m.body_subtreemass[scene.objects["saucer"].body]) * g
+    w_cup = float(m.body_subtreemass[scene.objects["cup"].body]) * g
+    peak = scene.object_peak_force["saucer"]
+    assert peak == pytest.approx(w_saucer + w_cup, rel=0.1), (peak, w_saucer, w_cup)

@@ -13,8 +13,8 @@
     * table (the body `table`): 1.2 x 0.8 m, top 0.75 m, nominally centred at (-0.7, -0.9) with
       its long sides east-west; the task files move it per trial (the scene's fixtures). Two
       chairs stand at its short ends (children of the table, they move with it).
-    * cupboard: against the east wall, x 2.05 .. 2.45, y -1.2 .. -0.4: a closed base (0 .. 0.93)
-      whose top is the open shelf (board 0.93 .. 0.95), side panels and a back panel up to 1.9 m;
+    * cupboard: against the east wall, x 2.05 .. 2.45, y -1.2 .. -0.4: a closed base (0 .. 0.83)
+      whose top is the open shelf (board 0.83 .. 0.85), side panels and a back panel up to 1.9 m;
       the groceries go onto the shelf.
   Everything static collides with robots and objects (bit 1) and particles (bit 2).
   The scene-level simulation options live here (robot and object files carry none).
@@ -71,8 +71,8 @@
       <geom name="counter_base" class="counter" size="1.0 0.3 0.43" pos="0.8 1.7 0.43"/>
       <geom name="counter_top" class="counter" size="1.0 0.3 0.02" pos="0.8 1.7 0.88"/>
       <!-- Grocery tray on the worktop: floor 5 mm, walls 4 cm high, 6 mm thick, inside
-           0.40 x 0.30 m centred at (1.45, 1.68). -->
-      <body name="tray" pos="1.45 1.68 0.90">
+           0.40 x 0.30 m centred at (1.45, 1.57). -->
+      <body name="tray" pos="1.45 1.57 0.90">
         <geom name="tray_floor" class="furniture" size="0.206 0.156 0.0025" pos="0 0 0.0025"
               rgba="0.72 0.58 0.4 1"/>
         <geom name="tray_n" class="furniture" size="0.206 0.003 0.02" pos="0 0.153 0.02"
@@ -107,11 +107,11 @@
     </body>
 
     <body name="cupboard" pos="2.25 -0.8 0">
-      <geom name="cupboard_base" class="furniture" size="0.2 0.4 0.465" pos="0 0 0.465"/>
-      <geom name="shelf" class="furniture" size="0.2 0.4 0.01" pos="0 0 0.94"/>
-      <geom name="cupboard_side_n" class="furniture" size="0.2 0.01 0.475" pos="0 0.39 1.425"/>
-      <geom name="cupboard_side_s" class="furniture" size="0.2 0.01 0.475" pos="0 -0.39 1.425"/>
-      <geom name="cupboard_back" class="furniture" size="0.01 0.38 0.475" pos="0.19 0 1.425"/>
+      <geom name="cupboard_base" class="furniture" size="0.2 0.4 0.415" pos="0 0 0.415"/>
+      <geom name="shelf" class="furniture" size="0.2 0.4 0.01" pos="0 0 0.84"/>
+      <geom name="cupboard_side_n" class="furniture" size="0.2 0.01 0.525" pos="0 0.39 1.375"/>
+      <geom name="cupboard_side_s" class="furniture" size="0.2 0.01 0.525" pos="0 -0.39 1.375"/>
+      <geom name="cupboard_back" class="furniture" size="0.01 0.38 0.525" pos="0.19 0 1.375"/>
     </body>
 
     <!-- Viewing camera: the north-west corner, looking across the room. -->

@@ -414,25 +414,26 @@ class Scene:
             self._log_contacts()
 
     def track_impacts(self) -> None:
-        """Raise each object's :attr:`object_peak_force` to this physics step's summed contact
-        normal force on it from anything but the hands. The executor calls it every step: an impact
-        lasts a few milliseconds, far less than a trace sample's 40 ms. Vectorised (tens of
-        microseconds a step); with pyramidal cones (whose rows are not the normal force) only
-        the trace samples count."""
+        """Raise each object's :attr:`object_peak_force` to this physics step's largest contact
+        normal force on it from any one body but the hands. The executor calls it every step:
+        an impact lasts a few milliseconds, far less than a trace sample's 40 ms. Vectorised
+        (tens of microseconds a step); with pyramidal cones (whose rows are not the normal
+        force) only the trace samples count."""
         d = self.data
         n = d.ncon
         if not n or not self.rigid_names or self.model.opt.cone != mujoco.mjtCone.mjCONE_ELLIPTIC:
             return
         geom = d.contact.geom[:n]
         obj = self.geom_object[geom]
-        hand = self.hand_body[self.model.geom_bodyid[geom]]
+        body = self.model.geom_bodyid[geom]
+        hand = self.hand_body[body]
         addr = d.contact.efc_address[:n]
-        total = np.zeros(len(self.rigid_names))
+        total = np.zeros((len(self.rigid_names), self.model.nbody))
         for mine, other in ((0, 1), (1, 0)):
             rows = (obj[:, mine] >= 0) & ~hand[:, other] & (addr >= 0)
             if rows.any():  # an elliptic contact's first constraint row is its normal force
-                np.add.at(total, obj[rows, mine], d.efc_force[addr[rows]])
-        np.maximum(self._peak_force, total, out=self._peak_force)
+                np.add.at(total, (obj[rows, mine], body[rows, other]), d.efc_force[addr[rows]])
+        np.maximum(self._peak_force, total.max(axis=1), out=self._peak_force)
 
     def _log_contacts(self) -> None:
         """Peak contact forces on the objects and what touched what, at one trace sample."""
@@ -440,7 +441,7 @@ class Scene:
         if not d.ncon:
             return
         force = np.zeros(6)
-        total = np.zeros(len(self.rigid_names))
+        total = np.zeros((len(self.rigid_names), m.nbody))
         for i in range(d.ncon):
             g1, g2 = int(d.contact.geom[i][0]), int(d.contact.geom[i][1])
             b1, b2 = int(m.geom_bodyid[g1]), int(m.geom_bodyid[g2])
@@ -454,13 +455,13 @@ class Scene:
                 if obj < 0 or self.hand_body[other_body]:
                     continue
                 mujoco.mj_contactForce(m, d, i, force)
-                total[obj] += float(force[0])
+                total[obj, other_body] += float(force[0])
                 name = self.rigid_names[obj]
                 oo = int(self.geom_object[other_geom])
                 self.object_touched[name].add(
                     self.rigid_names[oo] if oo >= 0 else self._root_name(other_body)
                 )
-        np.maximum(self._peak_force, total, out=self._peak_force)
+        np.maximum(self._peak_force, total.max(axis=1), out=self._peak_force)
 
     def _root_name(self, body: int) -> str:
         """A body's name for the logs: an object's name, else the body's own (``world`` for
@@ -469,10 +470,13 @@ class Scene:
 
     @property
     def object_peak_force(self) -> dict[str, float]:
-        """Each object's largest summed contact normal force (N) this trial from anything but
-        the robot's hands, at any physics step the executor ran (:meth:`track_impacts`); at rest
-        it is the object's weight (plus what stands on it), an impact raises it (set down too
-        hard, knocked, dropped)."""
+        """Each object's largest contact normal force (N) this trial from any one body but the
+        robot's hands (the forces of one body's contacts summed, the bodies apart), at any
+        physics step the executor ran (:meth:`track_impacts`); at rest it is the object's weight
+        (plus what stands on it), an impact raises it (set down too hard, knocked, dropped).
+        One body at a time: summed over bodies, a cup set down on its saucer counted twice on
+        the saucer, once pressing on it and once again through the table pushing back, and a
+        careful set-down (the cup's own peak 2.8 weights) read as 9.4 saucer weights, broken."""
         return {n: float(f) for n, f in zip(self.rigid_names, self._peak_force, strict=True)}
 
     def note_peak_force(self, name: str, force: float) -> None:

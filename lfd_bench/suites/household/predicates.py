@@ -9,7 +9,7 @@ BEHAVIOR's ``ontop``/``nextto``), and every clause has its own failure reason:
 (:func:`lfd_bench.suites.household.room.place_setting` for this trial's table pose), the cup
 within ``cup_on_saucer`` (m) of the saucer's centre and touching it, every item upright
 (``max_tilt_deg``) and let go of, nothing dropped (no item ever touched the floor), nothing
-"broken" (no item's summed contact normal force from anything but the robot's hand above
+"broken" (no item's contact normal force from any one body but the robot's hand above
 ``max_impact_g`` times its weight, at any physics step), nothing let fall (sinking faster than
 ``max_fall_speed`` between trace samples: released above its support, or knocked off it), and
 the robot never touched the furniture or walls, except its hand on the surfaces items are taken
@@ -68,8 +68,9 @@ def fastest_fall(scene: Scene, item: str) -> float:
 
 
 def impact_g(scene: Scene, item: str) -> float:
-    """An item's peak summed contact force from anything but the hands, in units of its weight
-    (1 at rest on its own, more for an impact)."""
+    """An item's peak contact force from any one body but the hands
+    (:attr:`~lfd_bench.sim.scene.Scene.object_peak_force`), in units of its weight (1 at rest
+    on its own, more for an impact)."""
     m = scene.model
     weight = float(m.body_subtreemass[scene.objects[item].body]) * float(-m.opt.gravity[2])
     return scene.object_peak_force.get(item, 0.0) / weight

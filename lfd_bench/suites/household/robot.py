@@ -246,7 +246,7 @@ OBJECT_GRASPS: dict[str, ObjectGrasp] = {
     "hh_glass": ObjectGrasp("prismatic", "top", 0.12),
     "hh_can": ObjectGrasp("prismatic", "top", 0.115),
     # The box's 6 cm depth is its x: close along it.
-    "hh_box": ObjectGrasp("prismatic", "top", 0.20),
+    "hh_box": ObjectGrasp("prismatic", "top", 0.14),
     "hh_jar": ObjectGrasp("circular", "top", 0.11),
 }
 """The grasp each object asset is meant for (the person's grasp of it mapped to the hand, §4)."""

@@ -83,8 +83,11 @@ COUNTER_TOP = 0.90
 """Kitchen worktop height (m): 0.90 m, the usual EN 1116 / DIN 18022 kitchen height (approx.)."""
 COUNTER = Box("counter", (0.8, 1.7), (1.0, 0.3), top=COUNTER_TOP)
 """Along the north wall, x -0.2 .. 1.8, y 1.4 .. 2.0 (the worktop's front edge at y = 1.4)."""
-TRAY = Box("tray", (1.45, 1.68), (0.2, 0.15), top=COUNTER_TOP + 0.005)
-"""Inside of the open grocery tray on the counter (floor 5 mm above the worktop, walls 4 cm)."""
+TRAY = Box("tray", (1.45, 1.57), (0.2, 0.15), top=COUNTER_TOP + 0.005)
+"""Inside of the open grocery tray on the counter (floor 5 mm above the worktop, walls 4 cm),
+its front wall 1.4 cm behind the worktop's edge: 11 cm further back, the groceries' top
+grasps were out of the arm's reach from every base pose in front of the counter (a pre-grasp
+wrist 0.83 m from the shoulder; the arm stretches to 0.79 m)."""
 TRAY_WALL = 0.04
 
 TABLE_TOP = 0.75
@@ -104,8 +107,10 @@ CHAIRS = (
 """Chairs at the table's short ends (table frame), backs 0.92 m high: obstacles that move with
 it."""
 
-SHELF_TOP = 0.95
-"""The cupboard's open shelf (m): its board's top face."""
+SHELF_TOP = 0.85
+"""The cupboard's open shelf (m): its board's top face. At 0.95 m the arm could not put the
+box down from above 30 cm inside the cupboard: its wrist would stand 1.37 m high, 0.56 m above
+the shoulder (no IK solution with the hand pointing down)."""
 CUPBOARD = Box("cupboard", (2.25, -0.8), (0.2, 0.4), top=1.9)
 SHELF = Box("shelf", (2.24, -0.8), (0.19, 0.38), top=SHELF_TOP)
 """The shelf's usable area, inside the side panels (y -1.18 .. -0.42) and in front of the back

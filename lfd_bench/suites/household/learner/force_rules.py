@@ -72,6 +72,8 @@ MOVE_SPEED_M_S = 0.15
 """TCP speed (m/s) of free Cartesian moves (retracts, transfer chunks)."""
 CART_ACCEL_M_S2 = 0.2
 """TCP acceleration (m/s²) of every Cartesian move's ramps."""
+TIME_STEP_S = 0.02
+"""Cartesian moves are sampled every this many seconds along their time law (:meth:`timed`)."""
 GRASP_S = 1.0
 """Seconds a hand segment takes to close or open (the Barrett BH8's fingers close in about 1 s,
 Barrett's BH8-282 manual, approx.)."""
@@ -173,10 +175,26 @@ class ArmMotion:
         for i in range(1, len(t)):  # strictly increasing (repeated waypoints)
             t[i] = max(t[i], t[i - 1] + 1e-3)
         step = np.diff(t)
-        ratio = np.max(np.abs(np.diff(path, axis=0)) / step[:, None]) / self.max_joint_velocity
-        if ratio > 1.0:
-            t = t * ratio
-        return t, path
+        ratio = max(1.0, float(np.max(np.abs(np.diff(path, axis=0)) / step[:, None])
+                               / self.max_joint_velocity))  # fmt: skip
+        # Resampled at fixed times along the trapezoid: kept at the path's 5 mm points, the
+        # first interval (5 mm in 0.22 s) is run at its mean speed from the first step, and
+        # the velocity feed-forward jumps with it. That kick put 2.7 N on the wrist of an arm
+        # holding a 0.8 kg jar, over the put-down's 1 N threshold: the guard stopped at once
+        # and the jar was let go 3.6 cm above the shelf.
+        times = np.arange(0.0, t[-1], TIME_STEP_S)
+        times = np.append(times[times < t[-1] - 0.5 * TIME_STEP_S], t[-1])
+        s_at = np.interp(times, t, arc)  # where each time falls, then the trapezoid's own law
+        acc_t = t_acc * ratio
+        a = CART_ACCEL_M_S2 / ratio**2
+        dur = t[-1]
+        s_law = np.where(times < acc_t, 0.5 * a * times**2,
+                         np.where(times <= dur - acc_t, 0.5 * a * acc_t**2 + peak / ratio
+                                  * (times - acc_t), total - 0.5 * a * (dur - times) ** 2))
+        if abs(dur - duration * ratio) < 1e-6:  # no repeated waypoints stretched the times
+            s_at = np.clip(s_law, 0.0, total)
+        q = np.stack([np.interp(s_at, arc, path[:, j]) for j in range(path.shape[1])], axis=1)
+        return times, q
 
     def line(self, name: str, q_arm: np.ndarray, start: Pose, goal: Pose,
              speed: float = MOVE_SPEED_M_S) -> ArmSegment:  # fmt: skip

@@ -430,13 +430,26 @@ def choose_base_pose(
     reach: Callable[[np.ndarray], object | None],
     max_tries: int = 40,
     side: tuple[np.ndarray, np.ndarray] | None = None,
+    within: Callable[[np.ndarray], bool] | None = None,
 ) -> tuple[np.ndarray, object]:
     """The first candidate base pose (:func:`base_candidates`) from which ``reach(pose)`` finds
     the arm's joints for every hand pose (it returns them, or None), and what it returned;
-    :class:`PlanningError` when none of the first ``max_tries`` does."""
+    :class:`PlanningError` when none of the first ``max_tries`` does. ``within``: a cheap test
+    (no IK) a candidate must pass to be tried at all, so that ``max_tries`` counts only the
+    candidates worth an IK solve: the candidates are ranked by a sweet spot in the plane, and
+    for a 20 cm box in a tray at the back of the counter the first 30 all stood too far back for
+    its pre-grasp 60 cm above the shoulder, though nearer ones reach it."""
     candidates = base_candidates(furniture, targets_xy, space, sweet_spot, side)
     if not candidates:
         raise PlanningError("no clear base pose beside the furniture for the robot's footprint")
+    if within is not None:
+        candidates = [pose for pose in candidates if within(pose)]
+        if not candidates:
+            raise PlanningError(
+                "the arm reaches the hand poses near "
+                f"{np.round(np.mean(targets_xy, axis=0), 2).tolist()} from no base pose beside "
+                "the furniture (out of the arm's reach)"
+            )
     for pose in candidates[:max_tries]:
         found = reach(pose)
         if found is not None:

@@ -29,6 +29,21 @@ class Support:
     name: str
     rect: MapRect
     top_z: float
+    open_side: tuple[float, float] | None = None
+    """The outward normal (map frame) of the one side the arm reaches in from (a shelf inside
+    a cupboard: its open front); None: any side. Chosen by nearness, a box put down near the
+    shelf's side panel got the panel's side, and no base pose there reaches over it."""
+
+    def side(self) -> tuple[np.ndarray, np.ndarray] | None:
+        """The open side's midpoint and outward normal, or None (:attr:`open_side`)."""
+        if self.open_side is None:
+            return None
+        normal = np.asarray(self.open_side, dtype=float)
+        r = self.rect
+        ax = np.array([np.cos(r.yaw), np.sin(r.yaw)])
+        ay = np.array([-ax[1], ax[0]])
+        depth = abs(float(normal @ ax)) * r.hx + abs(float(normal @ ay)) * r.hy
+        return np.array([r.cx, r.cy]) + normal * depth, normal
 
     @property
     def frame(self) -> Pose:
@@ -98,7 +113,7 @@ def room_map(table: Sequence[float] | None = None) -> RoomMap:
     supports = {
         "counter": Support("counter", _rect(room.COUNTER), room.COUNTER.top),
         "table": Support("table", _rect(room.TABLE.moved(table_pose)), room.TABLE.top),
-        "shelf": Support("shelf", _rect(room.SHELF), room.SHELF.top),
+        "shelf": Support("shelf", _rect(room.SHELF), room.SHELF.top, open_side=(-1.0, 0.0)),
         "tray": Support("tray", _rect(room.TRAY), room.TRAY.top),
     }
     return RoomMap(

@@ -362,10 +362,12 @@ class TrialPlanner:
                 sweet,
                 lambda b: self._reach_by_drive(b, poses, q_init, clear_of),
                 max_tries=max_tries,
+                side=support.side(),
+                within=lambda b: self._within_reach(b, poses),
             )
         except PlanningError as exc:
             why = ", ".join(f"{n}x {w}" for w, n in self._why.most_common(3))
-            raise PlanningError(f"{exc} ({why})") from None
+            raise PlanningError(f"{exc} ({why})" if why else str(exc)) from None
         return pose, qs  # type: ignore[return-value]
 
     def _reach_by_drive(self, base: np.ndarray, poses: Sequence[Pose], q_init: np.ndarray,
