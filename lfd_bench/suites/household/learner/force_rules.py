@@ -20,7 +20,12 @@ constraints depending on the execution context":
   wrap, robot.py), so each finger then pushes with at most that torque. The arm does not yield
   while the fingers close: an admittance on the wrist force there (2-5 mm/s per N) loaded the
   counter more, not less (seed 7's top grasp of the glass: 3.3 weights stiff, 6.3 and 10.5
-  yielding).
+  yielding). At 30 mm/s per N, fast enough for the hand to give way before a cup slides (a
+  fingertip meets it at about 5 cm/s; it slides at 1.8 N), the cup's grasp pressed the counter
+  with 14 N instead of 44 N (seed 6161, trial 0), but the glass test's grasp rose from 4.7 to
+  6.4 weights, and lay-table gained 1 trial of 10 on each of two development seeds (6161,
+  7373): within noise, so not adopted. In the arm's axes only across the approach, or only
+  horizontally, no trial was laid and the plate was pressed with up to 450 N.
 * **Retract**: "The main approach direction vector is determined" again: straight back along the
   approach (and up for a grasp from the side), plain position control.
 * **Transfer**: "Segments of basic movements are chunked into complex robot moves depending on
