@@ -634,6 +634,61 @@ def test_a_cups_wrap_turns_about_its_circle_and_puts_the_handle_in_the_wide_gap(
     assert y @ np.array([-1.0, 0.0]) > 0.85
 
 
+def test_a_leaning_grasp_from_above_is_also_tried_levelled():
+    """The person's palm leant 13 deg over the box, and the wrist stood out of reach: after the
+    mapped grasps come the same grasps turned about their TCP to approach straight down. A
+    grasp from the side is not levelled."""
+    from lfd_bench.suites.household.learner.pick_place import _levelled, grasp_variants
+    from lfd_bench.suites.household.learner.program import PickPlace
+
+    lean = np.radians(13.0)
+    rot = np.array([[1.0, 0.0, 0.0], [0.0, -np.cos(lean), -np.sin(lean)],
+                    [0.0, np.sin(lean), -np.cos(lean)]])  # fmt: skip
+    grasp = Pose(np.array([0.02, 0.0, 0.07]), mat_to_quat(rot))
+    action = PickPlace(object="box", grasp_type="power_sphere", posture="prismatic",
+                       grasp_in_object=grasp, approach_in_object=rot[:, 2], target="shelf",
+                       place_in_support=grasp, transfer=np.zeros((0, 4)))  # fmt: skip
+    variants = grasp_variants(action, 1)
+    assert len(variants) == 4  # two heights, each as mapped and levelled
+    assert np.allclose(variants[0][1], rot[:, 2])  # the mapped grasp first
+    levelled, approach = variants[2]
+    assert np.allclose(approach, (0.0, 0.0, -1.0))
+    assert np.allclose(levelled.rotation[:, 2], approach)
+    assert np.allclose(levelled.pos, grasp.pos)
+    side = np.array([[0.0, 0.0, 1.0], [-1.0, 0.0, 0.0], [0.0, -1.0, 0.0]])  # tool axis along +y
+    assert _levelled(Pose(np.zeros(3), mat_to_quat(side)), side[:, 2]) is None
+    assert _levelled(grasp, np.array([0.0, 0.0, -1.0])) is None
+
+
+def test_the_object_model_chooses_the_power_grasp_the_hand_holds_it_with():
+    """A box the person held in a spherical grasp maps to the circular wrap, which cannot go
+    round it: the box's model (a prismatic grasp across its 6 cm depth) is used, straight down,
+    closing along the box's x, either way round. A cup keeps its mapped wrap."""
+    from lfd_bench.suites.household.learner.arm_model import site_in_tcp
+    from lfd_bench.suites.household.learner.pick_place import model_power_posture, model_variants
+    from lfd_bench.suites.household.learner.program import IDENTITY_POSE, PickPlace
+    from lfd_bench.suites.household.robot import OBJECT_GRASPS, object_grasp_pose
+
+    def mapped(posture: str) -> PickPlace:
+        return PickPlace(object="x", grasp_type="power_sphere", posture=posture,
+                         grasp_in_object=IDENTITY_POSE, approach_in_object=np.array([0, 0, -1.0]),
+                         target="shelf", place_in_support=IDENTITY_POSE,
+                         transfer=np.zeros((0, 4)))  # fmt: skip
+
+    assert model_power_posture(mapped("circular"), OBJECT_GRASPS["hh_box"]) == "prismatic"
+    assert model_power_posture(mapped("circular"), OBJECT_GRASPS["hh_cup"]) is None
+    assert model_power_posture(mapped("prismatic"), OBJECT_GRASPS["hh_glass"]) is None
+    assert model_power_posture(mapped("precision"), OBJECT_GRASPS["hh_plate"]) is None
+    assert model_power_posture(mapped("circular"), None) is None
+    flange = object_grasp_pose("hh_box", IDENTITY_POSE)
+    variants = model_variants(flange, site_in_tcp("albert", "ft"), 1)
+    assert len(variants) == 2
+    for rel, approach in variants:
+        assert np.allclose(approach, (0.0, 0.0, -1.0)) and rel.rotation[2, 2] < -0.999
+        assert abs(rel.rotation[0, 1]) > 0.999  # the hand's y (the closing) along the box's x
+        assert np.allclose(rel.pos[:2], 0.0, atol=1e-6)
+
+
 def test_turns_between_drive_legs_keep_the_base_yaw_in_its_servo_range():
     """Drive after drive the short turns add up: a turn between legs that would take the yaw
     past the servo's ±2π goes the long way (seed 303: 'drive to counter' outside its range)."""

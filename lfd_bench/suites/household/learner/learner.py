@@ -96,6 +96,7 @@ from lfd_bench.suites.household.learner.pick_place import (
     _upright,
     backed_off,
     grasp_variants,
+    model_power_posture,
     pick,
     place,
     pre_grasp_distance,
@@ -124,7 +125,7 @@ from lfd_bench.suites.household.learner.trial_planner import (
     SEED_ROT_M,
     TrialPlanner,
 )
-from lfd_bench.suites.household.robot import OBJECT_GRASPS
+from lfd_bench.suites.household.robot import OBJECT_GRASPS, object_grasp_pose
 from lfd_bench.tasks import TaskSpec
 
 
@@ -149,7 +150,11 @@ class MacroOpsSkill:
             model = OBJECT_GRASPS.get(spec.asset)
             closing = model.closing_yaw if model is not None and symmetry != 0 else None
             rim = model if model is not None and model.approach == "rim" else None
-            used, posture = pick(tp, action, obj, symmetry, closing, rim)
+            power_posture = model_power_posture(action, model)
+            power = None
+            if power_posture is not None:  # the model's grasp of it, not the mapped one
+                power = (power_posture, object_grasp_pose(spec.asset, IDENTITY_POSE))
+            used, posture = pick(tp, action, obj, symmetry, closing, rim, power)
             place(tp, action, used, symmetry, posture=posture)
         return tp.plan()
 

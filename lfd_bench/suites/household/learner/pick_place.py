@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 
 from lfd_bench.exceptions import PlanningError
-from lfd_bench.geometry import Pose, quat_yaw, yaw_quat
+from lfd_bench.geometry import Pose, mat_to_quat, quat_yaw, yaw_quat
 from lfd_bench.planning.plan import HandSegment
 from lfd_bench.sim.robots import RobotSpec
 from lfd_bench.suites.household.learner import force_rules as rules
@@ -133,7 +133,32 @@ def grasp_variants(
                 )
                 rel = turn_obj @ action.grasp_in_object @ turn_hand
                 out.append((rel, turn_obj.rotation @ action.approach_in_object))
+    out += [v for v in (_levelled(rel, a) for rel, a in out) if v is not None]
     return out
+
+
+LEVEL_MAX_DEG = 30.0
+"""A grasp from above whose approach leans less than this from the vertical is also tried
+levelled (:func:`_levelled`)."""
+DOWN = np.array([0.0, 0.0, -1.0])
+
+
+def _levelled(rel: Pose, approach: np.ndarray) -> tuple[Pose, np.ndarray] | None:
+    """A grasp from above turned about its TCP so that it approaches straight down, or None
+    where it does already (or comes from the side). Our addition, tried after the mapped
+    grasps: the person's palm leant 13 deg towards the back of the tray over the box, and the
+    wrist, 27 cm up the tool axis, then stood 6 cm further back, beyond the arm's reach from
+    every base pose in front of the counter (unpack-groceries, development seed 555)."""
+    a = np.asarray(approach, dtype=float) / np.linalg.norm(approach)
+    cos = float(a @ DOWN)
+    if cos > np.cos(np.radians(0.5)) or cos < np.cos(np.radians(LEVEL_MAX_DEG)):
+        return None
+    axis = np.cross(a, DOWN)
+    axis /= np.linalg.norm(axis)
+    angle = float(np.arccos(np.clip(cos, -1.0, 1.0)))
+    k = np.array([[0.0, -axis[2], axis[1]], [axis[2], 0.0, -axis[0]], [-axis[1], axis[0], 0.0]])
+    turn = np.eye(3) + np.sin(angle) * k + (1.0 - np.cos(angle)) * k @ k  # Rodrigues: a -> down
+    return Pose(np.asarray(rel.pos, dtype=float), mat_to_quat(turn @ rel.rotation)), DOWN.copy()
 
 
 RIM_SLIDE_FORCE_N = 3.0
@@ -183,6 +208,38 @@ def rim_variants(action: PickPlace, posture: str, tip_radius: float, yaw_symmetr
     return out
 
 
+POWER_POSTURES = ("circular", "prismatic")
+
+
+def model_power_posture(action: PickPlace, model: ObjectGrasp | None) -> str | None:
+    """The object model's power grasp where it differs from the mapped power grasp, else None.
+    The person's spherical grasp of a box maps to the hand's circular wrap (§4: circular or
+    prismatic by the grasp type), and the three fingers, 120 deg apart on a circle of 5.8 cm,
+    cannot go round a box 14 cm wide: a fingertip came down on its top (unpack-groceries,
+    development seeds 555 and 8383). The mapping decides a power grasp; which one the Barrett
+    holds this object with is the object model's (robot.py's ``OBJECT_GRASPS``), as for a rim
+    pinch (:func:`rim_pinch_posture`)."""
+    if model is None or model.approach != "top" or action.posture not in POWER_POSTURES:
+        return None
+    if model.grasp not in POWER_POSTURES or model.grasp == action.posture:
+        return None
+    return model.grasp
+
+
+def model_variants(flange_in_object: Pose, flange_in_tcp: Pose, yaw_symmetry: int
+                   ) -> list[tuple[Pose, np.ndarray]]:  # fmt: skip
+    """The object model's top grasp (its flange pose in the object's frame) as TCP poses, turned
+    like :func:`grasp_variants` for a symmetric object and by half a turn about the tool axis
+    (F3 on the other side of the same two faces), each approaching straight down."""
+    tcp = flange_in_object @ flange_in_tcp.inverse()
+    out = []
+    for turn in _turns(OBJECT_TURNS if yaw_symmetry == 0 else max(1, yaw_symmetry)):
+        for roll in (0.0, np.pi):
+            rel = Pose(np.zeros(3), yaw_quat(turn)) @ tcp @ Pose(np.zeros(3), _about_z(roll))
+            out.append((rel, DOWN.copy()))
+    return out
+
+
 def _about_z(angle: float) -> np.ndarray:
     return yaw_quat(angle)
 
@@ -209,8 +266,8 @@ def backed_off(hand: Pose, back: float, up: float) -> Pose:
 
 
 def pick(tp: TrialPlanner, action: PickPlace, obj: Pose, yaw_symmetry: int = 1,
-         closing_yaw: float | None = None, rim: ObjectGrasp | None = None
-         ) -> tuple[Pose, str]:  # fmt: skip
+         closing_yaw: float | None = None, rim: ObjectGrasp | None = None,
+         power: tuple[str, Pose] | None = None) -> tuple[Pose, str]:  # fmt: skip
     """Drive to the object's support, pre-shape, approach (guarded), grasp, retract, carry.
     Returns the grasp used (the TCP in the object's frame: one of :func:`grasp_variants`, or of
     :func:`rim_variants`) and the posture the hand closed to.
@@ -222,7 +279,11 @@ def pick(tp: TrialPlanner, action: PickPlace, obj: Pose, yaw_symmetry: int = 1,
     fingers make a rim pinch is the hand's: the person's saucer tripod, mapped to two groups,
     closed F1 and F2 side by side (``precision``) and the saucer turned out between them on
     the lift (seed 6161, every trial); spread apart under the rim (``tripod``, F1 and F2 still
-    one group against F3) it was carried to the table."""
+    one group against F3) it was carried to the table.
+
+    ``power``: the object model's power posture and its flange pose in the object's frame,
+    where the model holds the object with another power grasp than the mapped one
+    (:func:`model_power_posture`)."""
     support = tp.room.support_under(obj.pos[:2])
     tp.joint_move("tuck", tp.tuck)
     failures = []
@@ -233,6 +294,9 @@ def pick(tp: TrialPlanner, action: PickPlace, obj: Pose, yaw_symmetry: int = 1,
         assert rim is not None  # a rim pinch needs the object's rim model
         flange = site_in_tcp(tp.robot.name, "ft")
         variants = rim_variants(action, posture, rim.size, yaw_symmetry, flange)
+    elif power is not None:
+        posture = power[0]
+        variants = model_variants(power[1], site_in_tcp(tp.robot.name, "ft"), yaw_symmetry)
     else:
         site = TURN_SITES.get(action.posture)
         centre = site_in_tcp(tp.robot.name, site).pos if site is not None else None
