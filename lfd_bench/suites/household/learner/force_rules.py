@@ -147,8 +147,9 @@ class ArmMotion:
         return np.concatenate([np.tile(self.base_command, (len(q_arm), 1)), q_arm], axis=1)
 
     def timed(self, path: np.ndarray, speed: float) -> tuple[np.ndarray, np.ndarray]:
-        """Times for a joint path: the TCP on a trapezoid at ``speed`` along its arc, slowed as
-        a whole where a joint would pass the robot's limit."""
+        """Times and joints for a joint path: the TCP on a trapezoid at ``speed`` along its
+        arc, slowed as a whole where a joint would pass the robot's limit, sampled every
+        :data:`TIME_STEP_S` (the joints between the path's points by arc length)."""
         path = np.asarray(path, dtype=float)
         if len(path) < 2:
             return np.array([0.0, 0.1]), np.vstack([path, path])
@@ -182,22 +183,23 @@ class ArmMotion:
         step = np.diff(t)
         ratio = max(1.0, float(np.max(np.abs(np.diff(path, axis=0)) / step[:, None])
                                / self.max_joint_velocity))  # fmt: skip
-        # Resampled at fixed times along the trapezoid: kept at the path's 5 mm points, the
+        # Resampled every TIME_STEP_S along the trapezoid: kept at the path's 5 mm points, the
         # first interval (5 mm in 0.22 s) is run at its mean speed from the first step, and
         # the velocity feed-forward jumps with it. That kick put 2.7 N on the wrist of an arm
-        # holding a 0.8 kg jar, over the put-down's 1 N threshold: the guard stopped at once
+        # holding the 0.55 kg jar, over the put-down's 1 N threshold: the guard stopped at once
         # and the jar was let go 3.6 cm above the shelf.
-        times = np.arange(0.0, t[-1], TIME_STEP_S)
-        times = np.append(times[times < t[-1] - 0.5 * TIME_STEP_S], t[-1])
-        s_at = np.interp(times, t, arc)  # where each time falls, then the trapezoid's own law
-        acc_t = t_acc * ratio
-        a = CART_ACCEL_M_S2 / ratio**2
-        dur = t[-1]
-        s_law = np.where(times < acc_t, 0.5 * a * times**2,
-                         np.where(times <= dur - acc_t, 0.5 * a * acc_t**2 + peak / ratio
-                                  * (times - acc_t), total - 0.5 * a * (dur - times) ** 2))
-        if abs(dur - duration * ratio) < 1e-6:  # no repeated waypoints stretched the times
-            s_at = np.clip(s_law, 0.0, total)
+        dur = float(t[-1])
+        times = np.arange(0.0, dur, TIME_STEP_S)
+        times = np.append(times[times < dur - 0.5 * TIME_STEP_S], dur)
+        if abs(dur - duration * ratio) < 1e-6:  # the trapezoid's own law, slowed by ``ratio``
+            a, acc_t = CART_ACCEL_M_S2 / ratio**2, t_acc * ratio
+            ramp = 0.5 * a * acc_t**2
+            s_at = np.where(times < acc_t, 0.5 * a * times**2,
+                            np.where(times <= dur - acc_t, ramp + peak / ratio * (times - acc_t),
+                                     total - 0.5 * a * (dur - times) ** 2))  # fmt: skip
+            s_at = np.clip(s_at, 0.0, total)
+        else:  # repeated waypoints stretched the times: between the path's own times
+            s_at = np.interp(times, t, arc)
         q = np.stack([np.interp(s_at, arc, path[:, j]) for j in range(path.shape[1])], axis=1)
         return times, q
 
