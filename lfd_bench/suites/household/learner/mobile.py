@@ -442,22 +442,18 @@ def choose_base_pose(
     candidates = base_candidates(furniture, targets_xy, space, sweet_spot, side)
     if not candidates:
         raise PlanningError("no clear base pose beside the furniture for the robot's footprint")
+    centre = np.round(np.mean(targets_xy, axis=0), 2).tolist()
+    near = f"the arm reaches the hand poses near {centre}"
     if within is not None:
         candidates = [pose for pose in candidates if within(pose)]
         if not candidates:
-            raise PlanningError(
-                "the arm reaches the hand poses near "
-                f"{np.round(np.mean(targets_xy, axis=0), 2).tolist()} from no base pose beside "
-                "the furniture (out of the arm's reach)"
-            )
+            raise PlanningError(f"{near} from no base pose beside the furniture (out of the "
+                                "arm's reach)")  # fmt: skip
     for pose in candidates[:max_tries]:
         found = reach(pose)
         if found is not None:
             return pose, found
-    raise PlanningError(
-        f"the arm reaches the hand poses near {np.round(np.mean(targets_xy, axis=0), 2).tolist()} "
-        f"from none of {min(max_tries, len(candidates))} base poses"
-    )
+    raise PlanningError(f"{near} from none of {min(max_tries, len(candidates))} base poses")
 
 
 def base_trajectory(drive: Drive, q_arm: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

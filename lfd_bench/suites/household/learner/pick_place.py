@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 
 from lfd_bench.exceptions import PlanningError
-from lfd_bench.geometry import Pose, mat_to_quat, quat_yaw, yaw_quat
+from lfd_bench.geometry import Pose, mat_to_quat, quat_to_mat, quat_yaw, rotvec_to_quat, yaw_quat
 from lfd_bench.planning.plan import HandSegment
 from lfd_bench.sim.robots import RobotSpec
 from lfd_bench.suites.household.learner import force_rules as rules
@@ -80,6 +80,12 @@ def _turns(n: int) -> list[float]:
     return out
 
 
+def _object_turns(yaw_symmetry: int) -> list[float]:
+    """The turns about an object's axis that leave it the same (``yaw_symmetry``; 0: round,
+    :data:`OBJECT_TURNS` of them), the demonstrated heading first."""
+    return _turns(OBJECT_TURNS if yaw_symmetry == 0 else max(1, yaw_symmetry))
+
+
 def _by_closing(action: PickPlace, turns: list[float], closing_yaw: float | None) -> list[float]:
     """Hand turns about the approach axis, those whose closing direction (the hand's y, F1/F2
     towards F3) lies nearest ``closing_yaw`` (the object's frame) first; as given without one.
@@ -119,7 +125,7 @@ def grasp_variants(
     round. ``turn_centre``: the point (TCP frame) the hand turns about (:data:`TURN_SITES`);
     the TCP without one."""
     c = np.zeros(3) if turn_centre is None else np.array([*np.asarray(turn_centre)[:2], 0.0])
-    object_turns = _turns(OBJECT_TURNS if yaw_symmetry == 0 else max(1, yaw_symmetry))
+    object_turns = _object_turns(yaw_symmetry)
     hand_turns = _by_closing(action, _turns(HAND_TURNS.get(action.posture, 1)), closing_yaw)
     out = []
     for dz in raises:
@@ -154,10 +160,8 @@ def _levelled(rel: Pose, approach: np.ndarray) -> tuple[Pose, np.ndarray] | None
     if cos > np.cos(np.radians(0.5)) or cos < np.cos(np.radians(LEVEL_MAX_DEG)):
         return None
     axis = np.cross(a, DOWN)
-    axis /= np.linalg.norm(axis)
     angle = float(np.arccos(np.clip(cos, -1.0, 1.0)))
-    k = np.array([[0.0, -axis[2], axis[1]], [axis[2], 0.0, -axis[0]], [-axis[1], axis[0], 0.0]])
-    turn = np.eye(3) + np.sin(angle) * k + (1.0 - np.cos(angle)) * k @ k  # Rodrigues: a -> down
+    turn = quat_to_mat(rotvec_to_quat(axis / np.linalg.norm(axis) * angle))  # a -> down
     return Pose(np.asarray(rel.pos, dtype=float), mat_to_quat(turn @ rel.rotation)), DOWN.copy()
 
 
@@ -201,7 +205,7 @@ def rim_variants(action: PickPlace, posture: str, tip_radius: float, yaw_symmetr
     bearing = float(np.arctan2(g[1], g[0]))
     tcp_in_flange = flange_in_tcp.inverse()
     out = []
-    for turn in _turns(OBJECT_TURNS if yaw_symmetry == 0 else max(1, yaw_symmetry)):
+    for turn in _object_turns(yaw_symmetry):
         inward = bearing + turn + np.pi  # from the hand towards the axis
         flange = rim_grasp_pose(posture, np.zeros(3), inward, tip_radius)
         out.append((flange @ tcp_in_flange, np.array([np.cos(inward), np.sin(inward), 0.0])))
@@ -233,7 +237,7 @@ def model_variants(flange_in_object: Pose, flange_in_tcp: Pose, yaw_symmetry: in
     (F3 on the other side of the same two faces), each approaching straight down."""
     tcp = flange_in_object @ flange_in_tcp.inverse()
     out = []
-    for turn in _turns(OBJECT_TURNS if yaw_symmetry == 0 else max(1, yaw_symmetry)):
+    for turn in _object_turns(yaw_symmetry):
         for roll in (0.0, np.pi):
             rel = Pose(np.zeros(3), yaw_quat(turn)) @ tcp @ Pose(np.zeros(3), _about_z(roll))
             out.append((rel, DOWN.copy()))
@@ -265,6 +269,29 @@ def backed_off(hand: Pose, back: float, up: float) -> Pose:
     return Pose(pos + (0.0, 0.0, max(0.0, up - rise)), hand.quat)
 
 
+def _grasps(tp: TrialPlanner, action: PickPlace, yaw_symmetry: int, closing_yaw: float | None,
+            rim: ObjectGrasp | None, power: tuple[str, Pose] | None
+            ) -> tuple[str, list[tuple[Pose, np.ndarray]]]:  # fmt: skip
+    """The posture :func:`pick` closes to and the grasps it tries, best first: the rim pinch's
+    (:func:`rim_variants`), the object model's power grasp (:func:`model_variants`) or the
+    mapped grasp's (:func:`grasp_variants`)."""
+    flange = site_in_tcp(tp.robot.name, "ft")
+    pinch = rim_pinch_posture(action, rim)
+    if pinch is not None:
+        assert rim is not None  # a rim pinch needs the object's rim model
+        return pinch, rim_variants(action, pinch, rim.size, yaw_symmetry, flange)
+    if power is not None:
+        return power[0], model_variants(power[1], flange, yaw_symmetry)
+    site = TURN_SITES.get(action.posture)
+    centre = site_in_tcp(tp.robot.name, site).pos if site is not None else None
+    # An object put down onto another (a cup onto its saucer) is taken high first: the
+    # circular wrap's fingertips reach to the cup's foot and struck the saucer's rim as the cup
+    # was put in it (13-36 N, 9-24 saucer weights; seed 6161).
+    onto_object = action.target not in tp.room.supports
+    raises = GRASP_RAISES_M[::-1] if onto_object else GRASP_RAISES_M
+    return action.posture, grasp_variants(action, yaw_symmetry, closing_yaw, centre, raises)
+
+
 def pick(tp: TrialPlanner, action: PickPlace, obj: Pose, yaw_symmetry: int = 1,
          closing_yaw: float | None = None, rim: ObjectGrasp | None = None,
          power: tuple[str, Pose] | None = None) -> tuple[Pose, str]:  # fmt: skip
@@ -287,25 +314,8 @@ def pick(tp: TrialPlanner, action: PickPlace, obj: Pose, yaw_symmetry: int = 1,
     support = tp.room.support_under(obj.pos[:2])
     tp.joint_move("tuck", tp.tuck)
     failures = []
-    pinch = rim_pinch_posture(action, rim)
-    rim_pinch = pinch is not None
-    posture = pinch or action.posture
-    if rim_pinch:
-        assert rim is not None  # a rim pinch needs the object's rim model
-        flange = site_in_tcp(tp.robot.name, "ft")
-        variants = rim_variants(action, posture, rim.size, yaw_symmetry, flange)
-    elif power is not None:
-        posture = power[0]
-        variants = model_variants(power[1], site_in_tcp(tp.robot.name, "ft"), yaw_symmetry)
-    else:
-        site = TURN_SITES.get(action.posture)
-        centre = site_in_tcp(tp.robot.name, site).pos if site is not None else None
-        # An object put down onto another (a cup onto its saucer) is taken high first: the
-        # circular wrap's fingertips reach to the cup's foot and struck the saucer's rim as the
-        # cup was put in it (13-36 N, 9-24 saucer weights; seed 6161).
-        onto_object = action.target not in tp.room.supports
-        raises = GRASP_RAISES_M[::-1] if onto_object else GRASP_RAISES_M
-        variants = grasp_variants(action, yaw_symmetry, closing_yaw, centre, raises)
+    posture, variants = _grasps(tp, action, yaw_symmetry, closing_yaw, rim, power)
+    rim_pinch = rim_pinch_posture(action, rim) is not None
     for rel, approach in variants:
         grasp = obj @ rel
         a = obj.rotation @ approach
